@@ -1,0 +1,60 @@
+# cmd_add_plugin(KIND reader|writer|solver NAME name SOURCES a.cpp ... [LIBRARIES ...])
+# builds libcmd_<kind>_<name>.so into the plugin directory, with hidden
+# visibility so that only the exported aliases are seen. Works in the cmdhub
+# tree and, through find_package(cmdhub), out of it.
+function(cmd_add_plugin)
+  cmake_parse_arguments(P "" "KIND;NAME" "SOURCES;LIBRARIES" ${ARGN})
+  if(NOT P_KIND MATCHES "^(reader|writer|solver)$")
+    message(FATAL_ERROR "cmd_add_plugin: KIND must be reader, writer or solver, not '${P_KIND}'")
+  endif()
+  set(target cmd_${P_KIND}_${P_NAME})
+  add_library(${target} MODULE ${P_SOURCES})
+  if(TARGET cmdhub::core)
+    target_link_libraries(${target} PRIVATE cmdhub::core ${P_LIBRARIES})
+  else()
+    target_link_libraries(${target} PRIVATE cmdhub_core ${P_LIBRARIES})
+  endif()
+  set_target_properties(${target} PROPERTIES
+    PREFIX "lib" OUTPUT_NAME ${target}
+    CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
+  if(DEFINED CMDHUB_PLUGIN_BUILD_DIR)
+    set_target_properties(${target} PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMDHUB_PLUGIN_BUILD_DIR})
+    install(TARGETS ${target} LIBRARY DESTINATION ${CMDHUB_PLUGIN_SUBDIR})
+  endif()
+endfunction()
+
+# cmd_add_test(NAME name SOURCES ... [LIBRARIES ...] [LABELS ...] [MPI_RANKS 1 2 4])
+# A GoogleTest executable. With MPI_RANKS, one ctest per rank count,
+# <name>_np_<n>, run under mpirun (oversubscribed, root allowed).
+# CMDHUB_PLUGIN_PATH points at the plugins just built (PDAL's test macro idea).
+function(cmd_add_test)
+  cmake_parse_arguments(T "" "NAME;TIMEOUT" "SOURCES;LIBRARIES;LABELS;MPI_RANKS" ${ARGN})
+  add_executable(${T_NAME} ${T_SOURCES})
+  target_link_libraries(${T_NAME} PRIVATE cmdhub_core GTest::gtest ${T_LIBRARIES})
+  if(NOT T_MPI_RANKS)
+    target_link_libraries(${T_NAME} PRIVATE GTest::gtest_main)
+  endif()
+  if(NOT T_TIMEOUT)
+    set(T_TIMEOUT 300)
+  endif()
+  set(env "CMDHUB_PLUGIN_PATH=${CMDHUB_PLUGIN_BUILD_DIR}"
+          "CMDHUB_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
+          "CMDHUB_BINARY_DIR=${PROJECT_BINARY_DIR}"
+          "OMPI_ALLOW_RUN_AS_ROOT=1" "OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1"
+          "OMPI_MCA_rmaps_base_oversubscribe=1")
+  if(T_MPI_RANKS)
+    foreach(np IN LISTS T_MPI_RANKS)
+      add_test(NAME ${T_NAME}_np_${np}
+               COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} ${np} --oversubscribe
+                       $<TARGET_FILE:${T_NAME}>)
+      set_tests_properties(${T_NAME}_np_${np} PROPERTIES ENVIRONMENT "${env}" TIMEOUT ${T_TIMEOUT}
+                           PROCESSORS ${np})
+      if(T_LABELS)
+        set_tests_properties(${T_NAME}_np_${np} PROPERTIES LABELS "${T_LABELS}")
+      endif()
+    endforeach()
+  else()
+    gtest_discover_tests(${T_NAME} PROPERTIES ENVIRONMENT "${env}" TIMEOUT ${T_TIMEOUT}
+                         LABELS "${T_LABELS}" DISCOVERY_TIMEOUT 60)
+  endif()
+endfunction()

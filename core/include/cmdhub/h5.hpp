@@ -1,0 +1,64 @@
+#pragma once
+// Small RAII layer over the HDF5 C API (Debian's parallel HDF5 has no C++
+// API). Shared by every HDF5 file the project writes.
+#include <hdf5.h>
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace cmd::h5 {
+
+// Owns one hid_t and closes it with the right H5?close.
+class Handle {
+public:
+    Handle() = default;
+    explicit Handle(hid_t id) : id_(id) {}
+    Handle(const Handle&) = delete;
+    Handle& operator=(const Handle&) = delete;
+    Handle(Handle&& o) noexcept : id_(o.id_) { o.id_ = H5I_INVALID_HID; }
+    Handle& operator=(Handle&& o) noexcept;
+    ~Handle();
+    hid_t id() const { return id_; }
+    operator hid_t() const { return id_; }
+    bool valid() const { return id_ >= 0; }
+
+private:
+    hid_t id_ = H5I_INVALID_HID;
+};
+
+// Turn off HDF5's own error printing (we report errors ourselves).
+void silence_errors();
+
+Handle create_file(const std::filesystem::path& path);
+Handle open_file(const std::filesystem::path& path);  // read-only; throws InputError
+Handle create_group(hid_t parent, const std::string& name);
+Handle open_group(hid_t parent, const std::string& name, const std::string& file);
+bool exists(hid_t parent, const std::string& path);
+std::vector<std::string> children(hid_t group);
+
+template <class T> hid_t type_of();
+
+// 1-D or N x cols datasets of a native type. rows * cols values.
+template <class T>
+void write(hid_t parent, const std::string& name, const T* data, std::size_t rows, std::size_t cols = 1);
+template <class T>
+void write(hid_t parent, const std::string& name, const std::vector<T>& v, std::size_t cols = 1) {
+    write(parent, name, v.data(), cols ? v.size() / cols : 0, cols);
+}
+// Reads a dataset; checks its shape against expected columns; names `file`.
+template <class T>
+std::vector<T> read(hid_t parent, const std::string& name, const std::string& file,
+                    std::size_t cols = 1, std::size_t* rows_out = nullptr);
+
+void write_strings(hid_t parent, const std::string& name, const std::vector<std::string>& v);
+std::vector<std::string> read_strings(hid_t parent, const std::string& name, const std::string& file);
+
+template <class T> void set_attr(hid_t obj, const std::string& name, T value);
+void set_attr(hid_t obj, const std::string& name, const std::string& value);
+template <class T> T get_attr(hid_t obj, const std::string& name, const std::string& file);
+std::string get_attr_string(hid_t obj, const std::string& name, const std::string& file);
+bool has_attr(hid_t obj, const std::string& name);
+
+}  // namespace cmd::h5
