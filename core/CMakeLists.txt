@@ -10,9 +10,9 @@ target_include_directories(cmdhub_core PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_include_directories(cmdhub_core PUBLIC ${HDF5_INCLUDE_DIRS})
 target_link_libraries(cmdhub_core PUBLIC Boost::boost Boost::filesystem ${HDF5_C_LIBRARIES}
-                      nlohmann_json::nlohmann_json Eigen3::Eigen ${CMAKE_DL_LIBS} Threads::Threads
+                      nlohmann_json::nlohmann_json Eigen3::Eigen MPI::MPI_C ${CMAKE_DL_LIBS} Threads::Threads
                       PRIVATE PkgConfig::PROJ)
-target_compile_definitions(cmdhub_core PUBLIC BOOST_DLL_USE_STD_FS=0 ${HDF5_C_DEFINITIONS}
+target_compile_definitions(cmdhub_core PUBLIC ${HDF5_C_DEFINITIONS}
                            PRIVATE CMDHUB_VERSION="${PROJECT_VERSION}")
 target_compile_options(cmdhub_core PRIVATE -Wall -Wextra)
 install(TARGETS cmdhub_core EXPORT cmdhubTargets
