@@ -1,0 +1,1 @@
+cmd_add_plugin(KIND reader NAME cmd SOURCES cmd_reader.cpp)

@@ -1,0 +1,1 @@
+cmd_add_plugin(KIND writer NAME cmd SOURCES cmd_writer.cpp)
