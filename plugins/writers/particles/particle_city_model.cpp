@@ -1,0 +1,374 @@
+#include "particle_city_model.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+#include "cmdhub/error.hpp"
+#include "cmdhub/options.hpp"
+
+namespace cmd::particles {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+// A column needing more layers than this is a height error in the data
+// (a 10 km wall at d0 = 1 cm), not a city.
+constexpr double kMaxLayers = 1e6;
+
+std::string num(double v) {
+    std::ostringstream o;
+    o.precision(10);
+    o << v;
+    return o.str();
+}
+
+std::string bounds_text(const GridSpec& s) { return Extent{s.x0, s.y0, s.x1(), s.y1()}.text(); }
+
+// Snap an interpolation weight that is zero or one up to rounding, so that
+// grids already on the lattice are copied exactly.
+double snap(double t) {
+    constexpr double eps = 1e-9;
+    if (std::abs(t) < eps) return 0.0;
+    if (std::abs(t - 1.0) < eps) return 1.0;
+    return t;
+}
+
+bool on_lattice(const GridSpec& s, const GridSpec& t) {
+    auto integral = [](double v) { return std::abs(v - std::round(v)) < 1e-9; };
+    return std::abs(s.dx - t.dx) <= 1e-9 * t.dx && std::abs(s.dy - t.dy) <= 1e-9 * t.dy &&
+           integral((t.x0 - s.x0) / s.dx) && integral((t.y0 - s.y0) / s.dy);
+}
+
+const GridLayer& need_grid(const Dataset& data, const std::string& name) {
+    auto it = data.grids.find(name);
+    if (it != data.grids.end()) return it->second;
+    std::string have;
+    for (const auto& [n, g] : data.grids) have += (have.empty() ? "" : ", ") + n;
+    throw InputError("the particle city model needs a grid layer '" + name + "' (SPEC 9); the dataset has " +
+                     (have.empty() ? std::string("no grid layers") : "grid layers: " + have));
+}
+
+void check_layer(const GridLayer& g) {
+    if (g.spec.nx == 0 || g.spec.ny == 0 || !(g.spec.dx > 0) || !(g.spec.dy > 0))
+        throw InputError("grid layer '" + g.name + "' is empty or has a non-positive cell size");
+    if (g.values.size() != g.spec.size())
+        throw InputError("grid layer '" + g.name + "' has " + std::to_string(g.values.size()) +
+                         " values for " + std::to_string(g.spec.nx) + " x " + std::to_string(g.spec.ny) +
+                         " cells");
+}
+
+void check_covers(const GridLayer& g, const Extent& e) {
+    const GridSpec& s = g.spec;
+    double tol = 1e-6 * std::max(s.dx, s.dy);
+    if (e.xmin < s.x0 - tol || e.ymin < s.y0 - tol || e.xmax > s.x1() + tol || e.ymax > s.y1() + tol)
+        throw InputError("the model extent " + e.text() + " reaches outside grid layer '" + g.name + "' " +
+                         bounds_text(s) + "; give --particles.extent inside it");
+}
+
+// Throws naming the first bad column; `what` says what is wrong with a value.
+template <class Bad>
+void check_values(const std::vector<double>& v, const GridSpec& s, const std::string& layer,
+                  const std::string& what, Bad bad) {
+    std::size_t n_bad = 0, first = 0;
+    for (std::size_t k = 0; k < v.size(); ++k)
+        if (bad(v[k]) && n_bad++ == 0) first = k;
+    if (n_bad == 0) return;
+    std::size_t i = first % s.nx, j = first / s.nx;
+    throw InputError("grid layer '" + layer + "' " + what + " at " + std::to_string(n_bad) +
+                     " particle columns inside the model extent, first at (" + num(s.xc(i)) + ", " +
+                     num(s.yc(j)) + ") (value " + num(v[first]) +
+                     "); fill the grid or give --particles.extent around the valid part");
+}
+
+}  // namespace
+
+std::string Extent::text() const {
+    std::ostringstream o;
+    o.precision(10);
+    o << "(" << xmin << "," << ymin << "," << xmax << "," << ymax << ")";
+    return o.str();
+}
+
+std::vector<double> resample(const GridLayer& layer, const GridSpec& target, Resampling how) {
+    const GridSpec& s = layer.spec;
+    std::vector<double> out(target.size());
+    auto value = [&](std::size_t i, std::size_t j) {
+        float v = layer.at(i, j);
+        return layer.is_nodata(v) ? kNaN : static_cast<double>(v);
+    };
+    // Fractional source index of each target column and row, computed once.
+    auto axis = [](double c0, double d, double x) { return (x - c0) / d - 0.5; };
+    if (how == Resampling::Nearest) {
+        std::vector<std::size_t> si(target.nx), sj(target.ny);
+        auto nearest = [](double u, std::size_t n) {
+            double r = std::floor(u + 0.5);
+            return static_cast<std::size_t>(std::clamp(r, 0.0, static_cast<double>(n - 1)));
+        };
+        for (std::size_t i = 0; i < target.nx; ++i) si[i] = nearest(axis(s.x0, s.dx, target.xc(i)), s.nx);
+        for (std::size_t j = 0; j < target.ny; ++j) sj[j] = nearest(axis(s.y0, s.dy, target.yc(j)), s.ny);
+        for (std::size_t j = 0; j < target.ny; ++j)
+            for (std::size_t i = 0; i < target.nx; ++i) out[j * target.nx + i] = value(si[i], sj[j]);
+        return out;
+    }
+    // Bilinear between cell centres; beyond the outermost centres (the last
+    // half cell) the edge value is held.
+    struct Tap { std::size_t i0; double t; };
+    auto tap = [](double u, std::size_t n) {
+        u = std::clamp(u, 0.0, static_cast<double>(n - 1));
+        auto i0 = static_cast<std::size_t>(std::floor(u));
+        double t = snap(u - static_cast<double>(i0));
+        if (t == 1.0) { ++i0; t = 0.0; }
+        if (i0 >= n - 1) { i0 = n - 1; t = 0.0; }
+        return Tap{i0, t};
+    };
+    std::vector<Tap> ti(target.nx), tj(target.ny);
+    for (std::size_t i = 0; i < target.nx; ++i) ti[i] = tap(axis(s.x0, s.dx, target.xc(i)), s.nx);
+    for (std::size_t j = 0; j < target.ny; ++j) tj[j] = tap(axis(s.y0, s.dy, target.yc(j)), s.ny);
+    for (std::size_t j = 0; j < target.ny; ++j) {
+        const Tap b = tj[j];
+        for (std::size_t i = 0; i < target.nx; ++i) {
+            const Tap a = ti[i];
+            // Cells with weight 0 are not read, so nodata next to an exact
+            // copy does not spread.
+            double v = (1 - a.t) * (1 - b.t) * value(a.i0, b.i0);
+            if (a.t > 0) v += a.t * (1 - b.t) * value(a.i0 + 1, b.i0);
+            if (b.t > 0) v += (1 - a.t) * b.t * value(a.i0, b.i0 + 1);
+            if (a.t > 0 && b.t > 0) v += a.t * b.t * value(a.i0 + 1, b.i0 + 1);
+            out[j * target.nx + i] = v;
+        }
+    }
+    return out;
+}
+
+ModelGrid make_model_grid(const Dataset& data, double d0, const std::optional<Extent>& extent) {
+    const GridLayer& elev = need_grid(data, "elevation");
+    const GridLayer& height = need_grid(data, "building_height");
+    if (!(d0 > 0) || !std::isfinite(d0)) throw OptionError("particles.d0: must be a positive number, not " + num(d0));
+    auto id_it = data.grids.find("building_id");
+    const GridLayer* ids = id_it == data.grids.end() ? nullptr : &id_it->second;
+    check_layer(elev);
+    check_layer(height);
+    if (ids) check_layer(*ids);
+
+    Extent e = extent.value_or(Extent{elev.spec.x0, elev.spec.y0, elev.spec.x1(), elev.spec.y1()});
+    if (!std::isfinite(e.xmin) || !std::isfinite(e.ymin) || !std::isfinite(e.xmax) || !std::isfinite(e.ymax) ||
+        !(e.xmax > e.xmin) || !(e.ymax > e.ymin))
+        throw OptionError("particles.extent: " + e.text() + " is not a box xmin,ymin,xmax,ymax with xmin < xmax, ymin < ymax");
+    check_covers(elev, e);
+    check_covers(height, e);
+    if (ids) check_covers(*ids, e);
+
+    // Whole d0 cells inside the extent, from its south-west corner.
+    double fx = (e.xmax - e.xmin) / d0, fy = (e.ymax - e.ymin) / d0;
+    if (fx * fy > 2e9)
+        throw OptionError("particles.d0: " + num(d0) + " m gives " + num(std::floor(fx) * std::floor(fy)) +
+                          " particle columns over " + e.text() + "; use a larger d0 or a smaller extent");
+    ModelGrid g;
+    g.spec.x0 = e.xmin;
+    g.spec.y0 = e.ymin;
+    g.spec.dx = g.spec.dy = d0;
+    g.spec.nx = static_cast<std::size_t>(std::floor(fx + 1e-6));
+    g.spec.ny = static_cast<std::size_t>(std::floor(fy + 1e-6));
+    if (g.spec.nx == 0 || g.spec.ny == 0)
+        throw OptionError("particles.extent: " + e.text() + " is narrower than d0 = " + num(d0) + " m");
+    g.resampled = !on_lattice(elev.spec, g.spec) || !on_lattice(height.spec, g.spec) ||
+                  (ids && !on_lattice(ids->spec, g.spec));
+
+    g.z = resample(elev, g.spec, Resampling::Bilinear);
+    check_values(g.z, g.spec, elev.name, "has nodata or NaN", [](double v) { return !std::isfinite(v); });
+    g.h = resample(height, g.spec, Resampling::Nearest);
+    check_values(g.h, g.spec, height.name, "has nodata, NaN or a negative height",
+                 [](double v) { return !(v >= 0) || !std::isfinite(v); });
+    g.building.assign(g.size(), 0);
+    if (ids) {
+        std::vector<double> b = resample(*ids, g.spec, Resampling::Nearest);
+        check_values(b, g.spec, ids->name, "has nodata, NaN, a negative or non-integer id",
+                     [](double v) { return !(v >= 0) || v > 2147483647.0 || v != std::round(v); });
+        for (std::size_t k = 0; k < b.size(); ++k) g.building[k] = static_cast<std::int32_t>(b[k]);
+    }
+    return g;
+}
+
+// ---------------------------------------------------------------------------
+
+BoundaryParticleSampler::BoundaryParticleSampler(double d0, int n0) : d0_(d0), n0_(n0) {
+    if (!(d0 > 0) || !std::isfinite(d0)) throw OptionError("particles.d0: must be a positive number, not " + num(d0));
+    if (n0 < 1) throw OptionError("particles.n0: the boundary thickness must be at least 1 layer, not " + std::to_string(n0));
+}
+
+std::vector<double> BoundaryParticleSampler::neighbourhood_min(const std::vector<double>& Z, std::size_t nx,
+                                                               std::size_t ny, int r) {
+    // The min over a rectangle is the min over its columns of the min over
+    // its rows; clipping the rectangle to the grid keeps that true.
+    const auto R = static_cast<std::size_t>(r);
+    std::vector<double> rows(Z.size()), out(Z.size());
+    for (std::size_t j = 0; j < ny; ++j) {
+        const double* z = Z.data() + j * nx;
+        double* o = rows.data() + j * nx;
+        for (std::size_t i = 0; i < nx; ++i) {
+            std::size_t a = i >= R ? i - R : 0, b = std::min(nx - 1, i + R);
+            double m = z[a];
+            for (std::size_t q = a + 1; q <= b; ++q) m = std::min(m, z[q]);
+            o[i] = m;
+        }
+    }
+    for (std::size_t j = 0; j < ny; ++j) {
+        std::size_t a = j >= R ? j - R : 0, b = std::min(ny - 1, j + R);
+        double* o = out.data() + j * nx;
+        std::copy(rows.data() + a * nx, rows.data() + (a + 1) * nx, o);
+        for (std::size_t q = a + 1; q <= b; ++q) {
+            const double* s = rows.data() + q * nx;
+            for (std::size_t i = 0; i < nx; ++i) o[i] = std::min(o[i], s[i]);
+        }
+    }
+    return out;
+}
+
+std::vector<std::uint32_t> BoundaryParticleSampler::column_counts(const ModelGrid& g) const {
+    const std::size_t n = g.size();
+    std::vector<double> Z(n);
+    for (std::size_t k = 0; k < n; ++k) Z[k] = g.top(k);
+    const std::vector<double> m = neighbourhood_min(Z, g.spec.nx, g.spec.ny, n0_);
+    std::vector<std::uint32_t> counts(n);
+    for (std::size_t k = 0; k < n; ++k) {
+        // Paper 2.(1)b: a = 0 .. floor((Z - min_N Z) / d0 + 1/2) + (n0 - 1).
+        double layers = std::floor((Z[k] - m[k]) / d0_ + 0.5);
+        if (layers > kMaxLayers) {
+            std::size_t i = k % g.spec.nx, j = k / g.spec.nx;
+            throw InputError("the boundary column at (" + num(g.spec.xc(i)) + ", " + num(g.spec.yc(j)) +
+                             ") would need " + num(layers) + " particle layers (Z = " + num(Z[k]) +
+                             " m, neighbourhood minimum " + num(m[k]) +
+                             " m): check the elevation and building_height grids");
+        }
+        counts[k] = static_cast<std::uint32_t>(layers) + static_cast<std::uint32_t>(n0_);
+    }
+    return counts;
+}
+
+std::size_t BoundaryParticleSampler::sample(const ModelGrid& g, const std::vector<std::uint32_t>& counts,
+                                            ParticleData& out, std::uint64_t& next_id) const {
+    std::size_t added = 0;
+    for (std::size_t j = 0; j < g.spec.ny; ++j) {
+        const double y = g.spec.yc(j);
+        for (std::size_t i = 0; i < g.spec.nx; ++i) {
+            const std::size_t k = j * g.spec.nx + i;
+            const double x = g.spec.xc(i), Z = g.top(k);
+            // Particles of a building column above its ground belong to the
+            // building; those below (closing the wall into the ground) to the ground.
+            const double building_floor = g.z[k] - 0.5 * d0_;
+            const std::int32_t b = g.h[k] > 0 ? g.building[k] : kGroundGroup;
+            for (std::uint32_t a = 0; a < counts[k]; ++a) {
+                const double z = Z - a * d0_;
+                out.x.push_back(x);
+                out.y.push_back(y);
+                out.z.push_back(z);
+                out.kind.push_back(kBoundary);
+                out.id.push_back(next_id++);
+                out.group.push_back(z > building_floor ? b : kGroundGroup);
+            }
+            added += counts[k];
+        }
+    }
+    return added;
+}
+
+// ---------------------------------------------------------------------------
+
+FluidRegion FluidRegion::parse(const std::string& text, Form form, const std::string& option) {
+    const char* last = form == Form::Surface ? "surface_z" : "depth";
+    std::vector<double> v = parse_real_list(text, option);
+    if (v.size() != 5)
+        throw OptionError(option + ": '" + text + "' must be five numbers xmin,ymin,xmax,ymax," + last);
+    FluidRegion r;
+    r.form = form;
+    r.box = {v[0], v[1], v[2], v[3]};
+    r.value = v[4];
+    r.text = text;
+    if (!(r.box.xmax > r.box.xmin) || !(r.box.ymax > r.box.ymin))
+        throw OptionError(option + ": '" + text + "' needs xmin < xmax and ymin < ymax");
+    if (form == Form::Depth && !(r.value > 0))
+        throw OptionError(option + ": '" + text + "': the depth must be positive");
+    return r;
+}
+
+FluidParticleSampler::FluidParticleSampler(double d0, double clearance_d0) : d0_(d0), clearance_(clearance_d0 * d0) {
+    // Columns are d0 apart, so a fluid particle can only come within d0/2 of
+    // a boundary particle of its own column, whose top is Z.
+    if (!(clearance_d0 >= 0.5) || !std::isfinite(clearance_d0))
+        throw OptionError("particles.fluid-clearance: must be at least 0.5 (in units of d0) so that no fluid "
+                          "particle is within d0/2 of the boundary, not " + num(clearance_d0));
+}
+
+FluidParticleSampler::Columns FluidParticleSampler::columns(const ModelGrid& g,
+                                                            const std::vector<FluidRegion>& regions) const {
+    if (regions.size() > 65535) throw OptionError("particles: more than 65535 fluid regions");
+    const GridSpec& s = g.spec;
+    Columns c;
+    c.region.assign(g.size(), 0);
+    c.count.assign(g.size(), 0);
+    c.per_region.assign(regions.size(), 0);
+    for (std::size_t r = 0; r < regions.size(); ++r) {
+        const FluidRegion& fr = regions[r];
+        std::size_t inside = 0;
+        // Column centres xc(i) in [xmin, xmax): from about (xmin - x0)/d0 - 1/2,
+        // one early so that rounding cannot skip a centre on the edge.
+        auto first = [](double lo, double c0, double d) {
+            return std::max(0.0, std::ceil((lo - c0) / d - 0.5) - 1.0);
+        };
+        for (auto j = static_cast<std::size_t>(first(fr.box.ymin, s.y0, s.dy)); j < s.ny && s.yc(j) < fr.box.ymax; ++j) {
+            if (s.yc(j) < fr.box.ymin) continue;
+            for (auto i = static_cast<std::size_t>(first(fr.box.xmin, s.x0, s.dx)); i < s.nx && s.xc(i) < fr.box.xmax; ++i) {
+                if (s.xc(i) < fr.box.xmin) continue;
+                const std::size_t k = j * s.nx + i;
+                ++inside;
+                if (c.region[k] != 0) continue;  // an earlier region has it
+                // Levels S - m d0 >= Z + clearance (1e-9 d0 for rounding).
+                double levels = std::floor((fr.surface(g, k) - g.top(k) - clearance_) / d0_ + 1e-9);
+                if (levels < 0) continue;
+                if (levels > kMaxLayers)
+                    throw OptionError("fluid region '" + fr.text + "' would stack " + num(levels) +
+                                      " particles in a column at (" + num(s.xc(i)) + ", " + num(s.yc(j)) + ")");
+                const auto n = static_cast<std::uint32_t>(levels) + 1;
+                c.region[k] = static_cast<std::uint16_t>(r + 1);
+                c.count[k] = n;
+                c.per_region[r] += n;
+            }
+        }
+        const std::string what = fr.form == FluidRegion::Form::Surface ? "fluid-box" : "fluid-depth";
+        if (inside == 0)
+            throw OptionError("particles." + what + ": '" + fr.text + "' holds no particle column of the model " +
+                              Extent{s.x0, s.y0, s.x1(), s.y1()}.text());
+        if (c.per_region[r] == 0)
+            throw OptionError("particles." + what + ": '" + fr.text + "' makes no fluid particle: its water surface is "
+                              "less than the clearance (" + num(clearance_) + " m) above the ground or roofs "
+                              "everywhere in the box (or an earlier region took every column)");
+        c.total += c.per_region[r];
+    }
+    return c;
+}
+
+std::size_t FluidParticleSampler::sample(const ModelGrid& g, const std::vector<FluidRegion>& regions,
+                                         const Columns& c, ParticleData& out, std::uint64_t& next_id) const {
+    std::size_t added = 0;
+    for (std::size_t j = 0; j < g.spec.ny; ++j) {
+        const double y = g.spec.yc(j);
+        for (std::size_t i = 0; i < g.spec.nx; ++i) {
+            const std::size_t k = j * g.spec.nx + i;
+            if (c.region[k] == 0) continue;
+            const double x = g.spec.xc(i), S = regions[c.region[k] - 1].surface(g, k);
+            for (std::uint32_t m = 0; m < c.count[k]; ++m) {
+                out.x.push_back(x);
+                out.y.push_back(y);
+                out.z.push_back(S - m * d0_);
+                out.kind.push_back(kFluid);
+                out.id.push_back(next_id++);
+                out.group.push_back(static_cast<std::int32_t>(c.region[k]));
+            }
+            added += c.count[k];
+        }
+    }
+    return added;
+}
+
+}  // namespace cmd::particles

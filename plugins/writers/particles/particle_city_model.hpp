@@ -1,0 +1,135 @@
+#pragma once
+// The particle city model (SPEC 9, paper 2.(1)b): boundary particles from the
+// elevation and building grids, fluid particles in user-given regions.
+// Everything here works on one ModelGrid: the grids resampled to the particle
+// spacing d0, so that grid point (i, j) is a particle column.
+#include <cstddef>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "cmdhub/dataset.hpp"
+#include "cmdhub/grid.hpp"
+#include "cmdhub/particle_file.hpp"
+
+namespace cmd::particles {
+
+// A rectangle in x-y, metres.
+struct Extent {
+    double xmin = 0, ymin = 0, xmax = 0, ymax = 0;
+    std::string text() const;
+};
+
+// The ground elevation z, building height h and building id on the d0
+// lattice. Index k = j * nx + i, column centre (spec.xc(i), spec.yc(j)).
+struct ModelGrid {
+    GridSpec spec;                       // dx = dy = d0
+    std::vector<double> z;               // ground elevation, m
+    std::vector<double> h;               // building height, m (0: no building)
+    std::vector<std::int32_t> building;  // building id, 0 where none (all 0 without a building_id grid)
+    bool resampled = false;              // false when the input grids were used as they are
+
+    std::size_t size() const { return spec.size(); }
+    // Z = z + h, the surface the boundary particles follow (SPEC 9).
+    double top(std::size_t k) const { return z[k] + h[k]; }
+};
+
+// Builds the ModelGrid from the dataset's `elevation`, `building_height` and
+// (optional) `building_id` grids over `extent` (default: the elevation
+// grid). Cells are copied when the input already lies on the d0 lattice;
+// otherwise elevation is interpolated bilinearly between cell centres and
+// building height and id are taken from the nearest cell (heights must not
+// be smeared across a wall). Throws InputError for a missing grid, nodata or
+// NaN inside the extent, a negative height, or an extent the grids do not
+// cover; OptionError for a bad d0 or extent.
+ModelGrid make_model_grid(const Dataset& data, double d0, const std::optional<Extent>& extent);
+
+// Resampling of one layer onto `target` (exposed for tests).
+enum class Resampling { Bilinear, Nearest };
+std::vector<double> resample(const GridLayer& layer, const GridSpec& target, Resampling how);
+
+// Boundary particles, paper 2.(1)b: for each grid point (i, j),
+//   X = (x_i, y_j, Z_ij - a d0),  a = 0 .. A_ij,
+//   A_ij = floor((Z_ij - min_N Z) / d0 + 1/2) + (n0 - 1),
+// N the (2 n0 + 1)^2 neighbourhood of (i, j). At the edge of the model the
+// neighbourhood is clipped to the grid: nothing exists outside the model, so
+// no wall is built facing outwards (the solver closes its domain itself).
+class BoundaryParticleSampler {
+public:
+    BoundaryParticleSampler(double d0, int n0);
+
+    // min over the clipped (2 r + 1)^2 neighbourhood of every point; separable
+    // (row minima, then column minima of those), O(size * (2 r + 1)).
+    static std::vector<double> neighbourhood_min(const std::vector<double>& Z, std::size_t nx,
+                                                 std::size_t ny, int r);
+    // A_ij + 1 particles per column. Throws InputError if a column would need
+    // an absurd number of particles (a height error in the data).
+    std::vector<std::uint32_t> column_counts(const ModelGrid& g) const;
+    // Appends the boundary particles (kind 1, ids from next_id, group = the
+    // building id for particles of a building column above its ground level
+    // (z_p > z - d0/2), 0 = ground). Returns the number added.
+    std::size_t sample(const ModelGrid& g, const std::vector<std::uint32_t>& counts,
+                       ParticleData& out, std::uint64_t& next_id) const;
+
+    double d0() const { return d0_; }
+    int n0() const { return n0_; }
+
+private:
+    double d0_;
+    int n0_;
+};
+
+// A body of water given by the user (SPEC 9 "Fluid"): a box in x-y, x in
+// [xmin, xmax), y in [ymin, ymax), and its water surface, either one
+// elevation (Form::Surface) or a depth above the ground elevation z of each
+// column (Form::Depth).
+struct FluidRegion {
+    enum class Form { Surface, Depth };
+    Form form = Form::Surface;
+    Extent box;
+    double value = 0;   // surface elevation or depth, m
+    std::string text;   // the option as given, for messages
+
+    // "xmin,ymin,xmax,ymax,value"; throws OptionError naming `option`.
+    static FluidRegion parse(const std::string& text, Form form, const std::string& option);
+    // Water surface over column k.
+    double surface(const ModelGrid& g, std::size_t k) const {
+        return form == Form::Surface ? value : g.z[k] + value;
+    }
+};
+
+// Fluid particles on the d0 lattice: in each column whose centre lies in a
+// region, at S - m d0 (m = 0, 1, ...) for every level at least
+// clearance * d0 above the column's top Z = z + h, where S is the region's
+// surface. The top fluid layer is the water surface, the lowest is at least
+// clearance * d0 over the ground or roof, so no fluid is ever inside a
+// building, and (clearance >= 1/2, columns d0 apart) none is within d0/2 of
+// a boundary particle. A column in several regions belongs to the first.
+class FluidParticleSampler {
+public:
+    FluidParticleSampler(double d0, double clearance_d0);
+
+    // Which region owns each column and how many particles it gets there.
+    struct Columns {
+        std::vector<std::uint16_t> region;  // 0: none, r + 1: regions[r]
+        std::vector<std::uint32_t> count;   // fluid particles in the column
+        std::vector<std::size_t> per_region;
+        std::size_t total = 0;
+    };
+    // Throws OptionError for a region that holds no column centre of the
+    // model or makes no particle (its surface is below every column's top
+    // plus the clearance): such a region is a mistake in the command.
+    Columns columns(const ModelGrid& g, const std::vector<FluidRegion>& regions) const;
+    // Appends fluid particles (kind 0, group = region number 1, 2, ...).
+    std::size_t sample(const ModelGrid& g, const std::vector<FluidRegion>& regions, const Columns& c,
+                       ParticleData& out, std::uint64_t& next_id) const;
+
+    double clearance() const { return clearance_; }
+
+private:
+    double d0_;
+    double clearance_;  // metres
+};
+
+}  // namespace cmd::particles

@@ -1,0 +1,174 @@
+// The `particles` writer: a Dataset with elevation and building grids in, a
+// particle city model (SPEC 9, paper 2.(1)b) out, as the core's HDF5 particle
+// file with its XDMF sidecar.
+#include <cmath>
+#include <cstdio>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "cmdhub/error.hpp"
+#include "cmdhub/particle_file.hpp"
+#include "cmdhub/plugin.hpp"
+#include "cmdhub/report.hpp"
+#include "particle_city_model.hpp"
+
+namespace cmd::particles {
+namespace {
+
+std::string with_commas(std::size_t n) {
+    std::string s = std::to_string(n), out;
+    for (std::size_t i = 0; i < s.size(); ++i) {
+        if (i > 0 && (s.size() - i) % 3 == 0) out += ',';
+        out += s[i];
+    }
+    return out;
+}
+
+std::string fixed(double v, int digits) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%.*f", digits, v);
+    return buf;
+}
+
+}  // namespace
+
+class ParticlesWriter : public Writer {
+public:
+    void declare_options(OptionSet& o) override {
+        o.add("d0", "particle spacing d0, m (0: the elevation grid's cell size)", d0_, 0.0);
+        o.add("n0", "boundary thickness in particle layers (paper: 2)", n0_, 2);
+        o.add("extent", "xmin,ymin,xmax,ymax of the model, m (default: the whole elevation grid)", extent_, {});
+        o.add_repeatable("fluid-box",
+                         "xmin,ymin,xmax,ymax,surface_z: water up to elevation surface_z over the box (repeatable)",
+                         fluid_boxes_);
+        o.add_repeatable("fluid-depth",
+                         "xmin,ymin,xmax,ymax,depth: water `depth` m above the ground elevation over the box "
+                         "(repeatable)",
+                         fluid_depths_);
+        o.add("fluid-clearance",
+              "lowest fluid particle at least this far above the ground or roof, in units of d0 (>= 0.5)",
+              clearance_, 1.0);
+    }
+
+private:
+    void do_write(const Dataset& data, const std::filesystem::path& output, Context& ctx) override {
+        Stopwatch clock;
+        if (n0_ < 1 || n0_ > 1000)
+            throw OptionError("particles.n0: the boundary thickness must be 1 .. 1000 layers, not " + std::to_string(n0_));
+        if (d0_ < 0) throw OptionError("particles.d0: must be positive, not " + fixed(d0_, 6));
+        double d0 = d0_;
+        if (d0 == 0) {
+            // Default: the particle lattice is the elevation grid itself.
+            auto it = data.grids.find("elevation");
+            if (it != data.grids.end()) {
+                const GridSpec& s = it->second.spec;
+                if (std::abs(s.dx - s.dy) > 1e-9 * s.dx)
+                    throw OptionError("particles.d0: not given, and the elevation grid's cells are not square (" +
+                                      fixed(s.dx, 6) + " x " + fixed(s.dy, 6) + " m); give --particles.d0");
+                d0 = s.dx;
+            }
+        }
+        std::optional<Extent> extent;
+        if (!extent_.empty()) {
+            if (extent_.size() != 4)
+                throw OptionError("particles.extent: needs four numbers xmin,ymin,xmax,ymax, got " +
+                                  std::to_string(extent_.size()));
+            extent = Extent{extent_[0], extent_[1], extent_[2], extent_[3]};
+        }
+        std::vector<FluidRegion> regions;
+        for (const auto& t : fluid_boxes_)
+            regions.push_back(FluidRegion::parse(t, FluidRegion::Form::Surface, "particles.fluid-box"));
+        for (const auto& t : fluid_depths_)
+            regions.push_back(FluidRegion::parse(t, FluidRegion::Form::Depth, "particles.fluid-depth"));
+
+        // Every check on options and data happens before anything is written.
+        const ModelGrid grid = make_model_grid(data, d0, extent);  // throws for a missing grid or bad d0
+        BoundaryParticleSampler boundary(d0, n0_);
+        FluidParticleSampler fluid(d0, clearance_);
+        const std::vector<std::uint32_t> bcount = boundary.column_counts(grid);
+        const FluidParticleSampler::Columns fcols = fluid.columns(grid, regions);
+        std::size_t n_boundary = 0;
+        for (auto c : bcount) n_boundary += c;
+        const std::size_t n = n_boundary + fcols.total;
+
+        // Exact sizes first: one allocation per field, no solver fields.
+        ParticleData p;
+        p.x.reserve(n);
+        p.y.reserve(n);
+        p.z.reserve(n);
+        p.kind.reserve(n);
+        p.id.reserve(n);
+        p.group.reserve(n);
+        std::uint64_t next_id = 0;
+        boundary.sample(grid, bcount, p, next_id);
+        fluid.sample(grid, regions, fcols, p, next_id);
+        const double t_model = clock.seconds();
+
+        ParticleAttributes attr;
+        attr.d0 = d0;
+        attr.n0 = n0_;
+        attr.smoothing_length = 1.2 * d0;  // paper 2.(2)a: h = 1.2 d0
+        attr.crs_epsg = data.meta.crs_epsg;
+        write_particle_file(output, p, attr);
+        const double t_total = clock.seconds();
+
+        double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
+        const std::vector<double>* axes[3] = {&p.x, &p.y, &p.z};
+        for (int a = 0; a < 3; ++a)
+            for (double v : *axes[a]) {
+                lo[a] = std::min(lo[a], v);
+                hi[a] = std::max(hi[a], v);
+            }
+        const std::size_t peak = peak_memory_bytes();
+
+        nlohmann::json r;
+        r["boundary"] = n_boundary;
+        r["fluid"] = fcols.total;
+        r["total"] = n;
+        r["d0"] = d0;
+        r["n0"] = n0_;
+        r["smoothing_length"] = attr.smoothing_length;
+        r["crs_epsg"] = attr.crs_epsg;
+        r["fluid_clearance"] = fluid.clearance();
+        r["bounds"] = {{"xmin", lo[0]}, {"ymin", lo[1]}, {"zmin", lo[2]},
+                       {"xmax", hi[0]}, {"ymax", hi[1]}, {"zmax", hi[2]}};
+        r["grid"] = {{"nx", grid.spec.nx}, {"ny", grid.spec.ny}, {"x0", grid.spec.x0}, {"y0", grid.spec.y0},
+                     {"resampled", grid.resampled}};
+        nlohmann::json rj = nlohmann::json::array();
+        for (std::size_t k = 0; k < regions.size(); ++k)
+            rj.push_back({{"group", k + 1},
+                          {"form", regions[k].form == FluidRegion::Form::Surface ? "surface" : "depth"},
+                          {"box", regions[k].text},
+                          {"particles", fcols.per_region[k]}});
+        r["fluid_regions"] = rj;
+        r["peak_memory_bytes"] = peak;
+        r["seconds_model"] = t_model;
+        r["seconds"] = t_total;
+        r["output"] = output.string();
+        ctx.report.json["particles"] = r;
+
+        ctx.report.say("particles: " + with_commas(n_boundary) + " boundary + " + with_commas(fcols.total) +
+                       " fluid = " + with_commas(n) + " particles (d0 " + fixed(d0, 3) + " m, n0 " +
+                       std::to_string(n0_) + ", " + std::to_string(grid.spec.nx) + " x " +
+                       std::to_string(grid.spec.ny) + " columns" + (grid.resampled ? ", resampled" : "") + ")");
+        ctx.report.say("particles: bounds x " + fixed(lo[0], 2) + " .. " + fixed(hi[0], 2) + ", y " +
+                       fixed(lo[1], 2) + " .. " + fixed(hi[1], 2) + ", z " + fixed(lo[2], 2) + " .. " +
+                       fixed(hi[2], 2) + " m");
+        ctx.report.say("particles: peak memory " + fixed(static_cast<double>(peak) / (1024.0 * 1024.0), 1) +
+                       " MiB, " + fixed(t_total, 2) + " s");
+    }
+
+    double d0_ = 0;
+    int n0_ = 2;
+    std::vector<double> extent_;
+    std::vector<std::string> fluid_boxes_, fluid_depths_;
+    double clearance_ = 1.0;
+};
+
+}  // namespace cmd::particles
+
+CMD_PLUGIN(cmd::particles::ParticlesWriter, cmd::PluginKind::Writer, "particles", "1.0",
+           "particle city model for SPH (SPEC 9): boundary particles from the elevation and building grids, "
+           "fluid regions; HDF5 + XDMF",
+           {".h5"})

@@ -1,0 +1,168 @@
+#pragma once
+// Helpers for the particles writer tests: in-memory datasets, running the
+// plugin loaded through the registry (CMDHUB_PLUGIN_PATH, as cmdconvert
+// does), reading the file back, and the brute-force reference.
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <filesystem>
+#include <map>
+#include <string>
+#include <unistd.h>
+#include <utility>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "cmdhub/dataset.hpp"
+#include "cmdhub/error.hpp"
+#include "cmdhub/options.hpp"
+#include "cmdhub/particle_file.hpp"
+#include "cmdhub/plugin.hpp"
+#include "cmdhub/registry.hpp"
+#include "cmdhub/report.hpp"
+
+namespace pt {
+
+namespace fs = std::filesystem;
+using Options = std::vector<std::pair<std::string, std::string>>;
+
+inline cmd::GridSpec spec(std::size_t nx, std::size_t ny, double d, double x0 = 0, double y0 = 0) {
+    cmd::GridSpec s;
+    s.x0 = x0;
+    s.y0 = y0;
+    s.dx = s.dy = d;
+    s.nx = nx;
+    s.ny = ny;
+    return s;
+}
+
+inline cmd::Dataset city(const cmd::GridLayer& z, const cmd::GridLayer& h, const cmd::GridLayer* id = nullptr) {
+    cmd::Dataset d;
+    d.grids["elevation"] = z;
+    d.grids["elevation"].name = "elevation";
+    d.grids["building_height"] = h;
+    d.grids["building_height"].name = "building_height";
+    if (id) {
+        d.grids["building_id"] = *id;
+        d.grids["building_id"].name = "building_id";
+    }
+    return d;
+}
+
+inline fs::path scratch(const std::string& name) {
+    fs::path dir = fs::temp_directory_path() / ("cmd_particles_test_" + std::to_string(::getpid()));
+    fs::create_directories(dir);
+    return dir / name;
+}
+
+struct Run {
+    cmd::ParticleData p;
+    cmd::ParticleAttributes attr;
+    nlohmann::json report;
+    fs::path file;
+};
+
+// Writes `data` with the registry's `particles` writer and reads it back.
+inline Run run_writer(const cmd::Dataset& data, const Options& opts, const std::string& name) {
+    cmd::PluginRegistry reg(cmd::PluginRegistry::default_search_path({}));
+    auto writer = reg.writer("particles");
+    cmd::OptionSet set("particles");
+    writer->declare_options(set);
+    for (const auto& [k, v] : opts) set.set(k, v);
+    cmd::Report report;
+    report.quiet = true;
+    cmd::Context ctx{report};
+    Run r;
+    r.file = scratch(name);
+    writer->write(data, r.file, ctx);
+    r.report = report.json;
+    r.p = cmd::read_particle_file(r.file, &r.attr);
+    return r;
+}
+
+// Runs the writer expecting an error; returns its message ("" if none).
+inline std::string write_error(const cmd::Dataset& data, const Options& opts, const fs::path& out) {
+    cmd::PluginRegistry reg(cmd::PluginRegistry::default_search_path({}));
+    auto writer = reg.writer("particles");
+    cmd::OptionSet set("particles");
+    writer->declare_options(set);
+    cmd::Report report;
+    report.quiet = true;
+    cmd::Context ctx{report};
+    try {
+        for (const auto& [k, v] : opts) set.set(k, v);
+        writer->write(data, out, ctx);
+    } catch (const cmd::Error& e) {
+        return e.what();
+    }
+    return {};
+}
+
+// Particles of one kind, gathered per column (i, j) of a d0 lattice from
+// (x0, y0), heights sorted from the top.
+struct Columns {
+    std::size_t nx = 0, ny = 0;
+    std::vector<std::vector<double>> z;
+    std::vector<std::vector<std::int32_t>> group;
+    std::size_t misplaced = 0;  // particles not on a column centre
+    std::vector<double>& at(std::size_t i, std::size_t j) { return z[j * nx + i]; }
+};
+
+inline Columns by_column(const cmd::ParticleData& p, std::uint8_t kind, const cmd::GridSpec& s) {
+    Columns c;
+    c.nx = s.nx;
+    c.ny = s.ny;
+    c.z.resize(s.size());
+    c.group.resize(s.size());
+    std::vector<std::vector<std::pair<double, std::int32_t>>> tmp(s.size());
+    for (std::size_t q = 0; q < p.size(); ++q) {
+        if (p.kind[q] != kind) continue;
+        double u = (p.x[q] - s.x0) / s.dx - 0.5, v = (p.y[q] - s.y0) / s.dy - 0.5;
+        double iu = std::round(u), iv = std::round(v);
+        if (std::abs(u - iu) > 1e-9 || std::abs(v - iv) > 1e-9 || iu < 0 || iv < 0 ||
+            iu >= static_cast<double>(s.nx) || iv >= static_cast<double>(s.ny)) {
+            ++c.misplaced;
+            continue;
+        }
+        tmp[static_cast<std::size_t>(iv) * s.nx + static_cast<std::size_t>(iu)].push_back({p.z[q], p.group[q]});
+    }
+    for (std::size_t k = 0; k < tmp.size(); ++k) {
+        std::sort(tmp[k].begin(), tmp[k].end(), [](auto& a, auto& b) { return a.first > b.first; });
+        for (auto& [z, g] : tmp[k]) {
+            c.z[k].push_back(z);
+            c.group[k].push_back(g);
+        }
+    }
+    return c;
+}
+
+inline std::size_t count_kind(const cmd::ParticleData& p, std::uint8_t kind) {
+    return static_cast<std::size_t>(std::count(p.kind.begin(), p.kind.end(), kind));
+}
+
+// The paper's rule evaluated directly, point by point, with the
+// neighbourhood clipped to the grid: the heights of every boundary particle
+// of column (i, j), from the top.
+inline std::vector<std::vector<double>> brute_force_boundary(const cmd::GridLayer& z, const cmd::GridLayer& h,
+                                                             double d0, int n0) {
+    const auto nx = static_cast<long>(z.spec.nx), ny = static_cast<long>(z.spec.ny);
+    auto Z = [&](long i, long j) {
+        return static_cast<double>(z.at(static_cast<std::size_t>(i), static_cast<std::size_t>(j))) +
+               static_cast<double>(h.at(static_cast<std::size_t>(i), static_cast<std::size_t>(j)));
+    };
+    std::vector<std::vector<double>> out(z.spec.size());
+    for (long j = 0; j < ny; ++j)
+        for (long i = 0; i < nx; ++i) {
+            double m = INFINITY;
+            for (long jj = j - n0; jj <= j + n0; ++jj)
+                for (long ii = i - n0; ii <= i + n0; ++ii)
+                    if (ii >= 0 && jj >= 0 && ii < nx && jj < ny) m = std::min(m, Z(ii, jj));
+            const long A = static_cast<long>(std::floor((Z(i, j) - m) / d0 + 0.5)) + (n0 - 1);
+            for (long a = 0; a <= A; ++a)
+                out[static_cast<std::size_t>(j * nx + i)].push_back(Z(i, j) - static_cast<double>(a) * d0);
+        }
+    return out;
+}
+
+}  // namespace pt
