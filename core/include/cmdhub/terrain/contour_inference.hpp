@@ -38,6 +38,10 @@ struct InferenceOptions {
     double join_tolerance = 0.01;
     // A point's z this close to a multiple of dz is "on" that level, m.
     double level_tolerance = 0.05;
+    // A point takes its nearest contour's level as its own only when it is
+    // "on" it: nearer to it than this fraction of the distance to the next
+    // contour. Otherwise the level may be one dz either side (a summit).
+    double on_line_fraction = 0.05;
     // Every `index_every`-th level is an index contour (kind "index").
     int index_every = 5;
 };

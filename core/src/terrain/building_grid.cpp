@@ -1,0 +1,151 @@
+// BuildingGridder: SPEC 8.
+#include "cmdhub/terrain/building_grid.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include "cmdhub/error.hpp"
+#include "cmdhub/options.hpp"
+
+namespace cmd::terrain {
+
+ShedMode shed_mode_from_string(const std::string& s) {
+    if (s == "solid") return ShedMode::Solid;
+    if (s == "skip") return ShedMode::Skip;
+    throw OptionError("buildings: unknown shed mode '" + s + "' (valid: solid, skip)");
+}
+
+// DM building types (cmd_schema/layers.md). Ordinary (普通建物) buildings are
+// mostly 1-2 storey wooden houses; solid (堅ろう建物) ones reinforced concrete
+// of 3 storeys or more on 1/2500 maps. Sheds: a roof on pillars, one storey.
+std::map<std::string, double> BuildingHeightOptions::default_type_heights() {
+    return {{"ordinary", 6.0}, {"solid", 9.0}, {"shed_ordinary", 3.0}, {"shed_solid", 3.0}};
+}
+
+void parse_type_height_table(const std::string& text, const std::string& origin, BuildingHeightOptions& o) {
+    std::istringstream in(text);
+    std::string line;
+    int no = 0;
+    while (std::getline(in, line)) {
+        ++no;
+        if (auto h = line.find('#'); h != std::string::npos) line.erase(h);
+        auto trim = [](std::string s) {
+            const auto a = s.find_first_not_of(" \t\r"), b = s.find_last_not_of(" \t\r");
+            return a == std::string::npos ? std::string() : s.substr(a, b - a + 1);
+        };
+        line = trim(line);
+        if (line.empty()) continue;
+        const auto eq = line.find('=');
+        const std::string where = origin + ":" + std::to_string(no);
+        if (eq == std::string::npos) throw InputError(where + ": expected 'type = height', got '" + line + "'");
+        const std::string type = trim(line.substr(0, eq)), value = trim(line.substr(eq + 1));
+        if (type.empty()) throw InputError(where + ": missing building type before '='");
+        double h;
+        try {
+            h = parse_real(value, "height of '" + type + "'");
+        } catch (const Error& e) {
+            throw InputError(where + ": " + e.what());
+        }
+        if (!(h >= 0) || !std::isfinite(h)) throw InputError(where + ": height of '" + type + "' must be >= 0 m");
+        o.type_height[type] = h;
+    }
+}
+
+void read_type_height_table(const std::filesystem::path& file, BuildingHeightOptions& o) {
+    std::ifstream in(file);
+    if (!in) throw InputError(file.string() + ": cannot open the building height table");
+    std::stringstream ss;
+    ss << in.rdbuf();
+    parse_type_height_table(ss.str(), file.string(), o);
+}
+
+namespace {
+enum class Source { None, Height, Floors, Type };
+
+double height_of(const Feature& f, const BuildingHeightOptions& o, Source* src) {
+    const std::string type = f.get_text("type").value_or("");
+    if (type.rfind("shed_", 0) == 0 && o.sheds == ShedMode::Skip) { *src = Source::None; return 0; }
+    if (auto h = f.get_real("height"); h && *h > 0 && std::isfinite(*h)) { *src = Source::Height; return *h; }
+    if (auto n = f.get_int("floors"); n && *n > 0) { *src = Source::Floors; return double(*n) * o.floor_height; }
+    *src = Source::Type;
+    if (auto it = o.type_height.find(type); it != o.type_height.end()) return it->second;
+    return o.unknown_type_height;
+}
+}  // namespace
+
+double building_height(const Feature& f, const BuildingHeightOptions& o) {
+    Source s;
+    return height_of(f, o, &s);
+}
+
+BuildingGrids BuildingGridder::grid(const ShapeLayer& buildings, const GridSpec& spec) const {
+    BuildingGrids out;
+    out.height = GridLayer("building_height", spec, 0.0f);
+    out.height.units = "m";
+    out.id = GridLayer("building_id", spec, 0.0f);
+    out.id.units = "1";
+    std::vector<float> best(spec.size(), 0.0f);
+    for (std::size_t fi = 0; fi < buildings.features.size(); ++fi) {
+        const Feature& f = buildings.features[fi];
+        ++out.buildings;
+        Source src;
+        const double h = height_of(f, o_, &src);
+        if (src == Source::None) { ++out.skipped_sheds; continue; }
+        if (f.parts.empty() || f.parts[0].size() < 3) continue;
+        ++out.drawn;
+        if (src == Source::Height) ++out.from_height;
+        else if (src == Source::Floors) ++out.from_floors;
+        else ++out.from_type;
+        const auto bid = f.get_int("building_id").value_or(static_cast<std::int64_t>(fi + 1));
+        // Scanline over the outer ring's bounding box; the even-odd test over
+        // all rings leaves the holes out.
+        double xmin = f.parts[0][0].x, xmax = xmin, ymin = f.parts[0][0].y, ymax = ymin;
+        for (const auto& n : f.parts[0]) {
+            xmin = std::min(xmin, n.x); xmax = std::max(xmax, n.x);
+            ymin = std::min(ymin, n.y); ymax = std::max(ymax, n.y);
+        }
+        const auto lo = [](double v, double o0, double d) { return std::ceil((v - o0) / d - 0.5); };
+        const double i0 = std::max(0.0, lo(xmin, spec.x0, spec.dx)), j0 = std::max(0.0, lo(ymin, spec.y0, spec.dy));
+        const double i1 = std::min(double(spec.nx) - 1, std::floor((xmax - spec.x0) / spec.dx - 0.5));
+        const double j1 = std::min(double(spec.ny) - 1, std::floor((ymax - spec.y0) / spec.dy - 0.5));
+        if (i1 < i0 || j1 < j0) continue;
+        for (auto j = std::size_t(j0); j <= std::size_t(j1); ++j) {
+            const double y = spec.yc(j);
+            // Crossings of the row with every ring's edges: even-odd spans.
+            std::vector<double> xs;
+            for (const auto& ring : f.parts) {
+                const std::size_t m = ring.size();
+                for (std::size_t a = 0, b = m - 1; a < m; b = a++) {
+                    const Node &p = ring[a], &q = ring[b];
+                    if ((p.y > y) != (q.y > y)) xs.push_back(p.x + (y - p.y) * (q.x - p.x) / (q.y - p.y));
+                }
+            }
+            std::sort(xs.begin(), xs.end());
+            for (std::size_t s = 0; s + 1 < xs.size(); s += 2) {
+                const double a = std::max(i0, lo(xs[s], spec.x0, spec.dx));
+                const double b = std::min(i1, std::ceil((xs[s + 1] - spec.x0) / spec.dx - 0.5) - 1);
+                for (double i = a; i <= b; i += 1) {
+                    const std::size_t k = j * spec.nx + std::size_t(i);
+                    // Overlapping footprints: the highest building holds the cell.
+                    if (h > best[k] || out.id.values[k] == 0) {
+                        if (out.id.values[k] == 0) ++out.cells;
+                        best[k] = float(h);
+                        out.height.values[k] = float(h);
+                        out.id.values[k] = float(bid);
+                    }
+                }
+            }
+        }
+    }
+    return out;
+}
+
+nlohmann::json BuildingGrids::to_json() const {
+    return {{"buildings", buildings}, {"drawn", drawn}, {"skipped_sheds", skipped_sheds}, {"cells", cells},
+            {"height_from_data", from_height}, {"height_from_floors", from_floors},
+            {"height_from_type", from_type}};
+}
+
+}  // namespace cmd::terrain

@@ -1,0 +1,352 @@
+// Elevation gridders: SPEC 7, paper 2.(1)a (end).
+#define BOOST_ALLOW_DEPRECATED_HEADERS
+#include "cmdhub/terrain/elevation_grid.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include <Eigen/Sparse>
+#include <Eigen/SparseCholesky>
+#include <boost/geometry.hpp>
+#include <boost/geometry/index/rtree.hpp>
+
+#include "cmdhub/error.hpp"
+
+namespace cmd::terrain {
+
+namespace bg = boost::geometry;
+namespace bgi = boost::geometry::index;
+
+Samples collect_elevation_samples(const ShapeLayer* contours, const ShapeLayer* points, double spacing) {
+    if (!(spacing > 0)) throw OptionError("grid: sample spacing must be > 0");
+    Samples s;
+    if (contours) {
+        for (const auto& f : contours->features) {
+            double z = f.get_real("z").value_or(std::numeric_limits<double>::quiet_NaN());
+            if (!std::isfinite(z)) {
+                // A 3-D polyline of one level.
+                bool same = true;
+                double zz = std::numeric_limits<double>::quiet_NaN();
+                for (const auto& part : f.parts)
+                    for (const auto& n : part) {
+                        if (!n.has_z()) same = false;
+                        else if (std::isnan(zz)) zz = n.z;
+                        else if (n.z != zz) same = false;
+                    }
+                if (!same || !std::isfinite(zz)) continue;
+                z = zz;
+            }
+            for (const auto& part : f.parts) {
+                if (part.empty()) continue;
+                s.push(part[0].x, part[0].y, z);
+                for (std::size_t k = 1; k < part.size(); ++k) {
+                    const Node &a = part[k - 1], &b = part[k];
+                    const double len = std::hypot(b.x - a.x, b.y - a.y);
+                    const auto m = static_cast<std::size_t>(std::ceil(len / spacing));
+                    for (std::size_t q = 1; q <= m; ++q) {
+                        const double t = double(q) / double(m);
+                        if (q == m && k + 1 == part.size() && len > 0 && b.x == part[0].x && b.y == part[0].y)
+                            break;  // closed ring: the first node is already in
+                        s.push(a.x + t * (b.x - a.x), a.y + t * (b.y - a.y), z);
+                    }
+                }
+            }
+        }
+    }
+    if (points) {
+        for (const auto& f : points->features) {
+            if (f.parts.empty() || f.parts[0].empty()) continue;
+            const Node& n = f.parts[0][0];
+            double z = n.z;
+            if (std::isnan(z)) z = f.get_real("z").value_or(std::numeric_limits<double>::quiet_NaN());
+            if (std::isfinite(z)) s.push(n.x, n.y, z);
+        }
+    }
+    return s;
+}
+
+Extent extent_of(const Samples& s) {
+    Extent e;
+    if (s.size() == 0) return e;
+    e.xmin = *std::min_element(s.x.begin(), s.x.end());
+    e.xmax = *std::max_element(s.x.begin(), s.x.end());
+    e.ymin = *std::min_element(s.y.begin(), s.y.end());
+    e.ymax = *std::max_element(s.y.begin(), s.y.end());
+    return e;
+}
+
+Extent extent_of(const ShapeLayer& l) {
+    Extent e{std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity(),
+             -std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity()};
+    for (const auto& f : l.features)
+        for (const auto& p : f.parts)
+            for (const auto& n : p) {
+                e.xmin = std::min(e.xmin, n.x); e.xmax = std::max(e.xmax, n.x);
+                e.ymin = std::min(e.ymin, n.y); e.ymax = std::max(e.ymax, n.y);
+            }
+    if (!(e.xmax >= e.xmin)) return Extent{};
+    return e;
+}
+
+GridSpec grid_spec_for(const Extent& e, double spacing) {
+    if (!(spacing > 0) || !std::isfinite(spacing))
+        throw OptionError("grid: grid spacing must be a positive number of metres");
+    if (e.empty()) throw InputError("grid: the extent to grid is empty");
+    GridSpec g;
+    g.x0 = e.xmin;
+    g.y0 = e.ymin;
+    g.dx = g.dy = spacing;
+    g.nx = std::max<std::size_t>(1, static_cast<std::size_t>(std::ceil((e.xmax - e.xmin) / spacing - 1e-9)));
+    g.ny = std::max<std::size_t>(1, static_cast<std::size_t>(std::ceil((e.ymax - e.ymin) / spacing - 1e-9)));
+    return g;
+}
+
+GridMethod grid_method_from_string(const std::string& s) {
+    if (s == "nearest") return GridMethod::Nearest;
+    if (s == "mincurv") return GridMethod::MinimumCurvature;
+    if (s == "tension") return GridMethod::Tension;
+    throw OptionError("grid: unknown grid method '" + s + "' (valid: nearest, mincurv, tension)");
+}
+const char* to_string(GridMethod m) {
+    switch (m) {
+        case GridMethod::Nearest: return "nearest";
+        case GridMethod::MinimumCurvature: return "mincurv";
+        case GridMethod::Tension: return "tension";
+    }
+    return "?";
+}
+
+// --- nearest + 3x3 mean (paper, eq. for z'_ij) ------------------------------
+
+GridLayer NearestNeighbourGridder::grid(const Samples& s, const GridSpec& spec) const {
+    if (s.size() == 0) throw InputError("grid: no samples with z to grid (no labelled contours, no points with z)");
+    using BPoint = bg::model::point<double, 2, bg::cs::cartesian>;
+    using V = std::pair<BPoint, std::uint32_t>;
+    std::vector<V> v;
+    v.reserve(s.size());
+    for (std::uint32_t k = 0; k < s.size(); ++k) v.push_back({BPoint(s.x[k], s.y[k]), k});
+    bgi::rtree<V, bgi::rstar<16>> tree(v);
+    GridLayer raw("elevation", spec);
+    std::vector<V> out;
+    for (std::size_t j = 0; j < spec.ny; ++j)
+        for (std::size_t i = 0; i < spec.nx; ++i) {
+            out.clear();
+            tree.query(bgi::nearest(BPoint(spec.xc(i), spec.yc(j)), 1), std::back_inserter(out));
+            raw.at(i, j) = static_cast<float>(s.z[out[0].second]);
+        }
+    // The nearest value jumps at the Voronoi edges; the paper smooths with the
+    // 3x3 mean, and at the edges with the mean of the cells that exist.
+    GridLayer g("elevation", spec);
+    for (std::size_t j = 0; j < spec.ny; ++j)
+        for (std::size_t i = 0; i < spec.nx; ++i) {
+            double sum = 0;
+            int n = 0;
+            for (std::size_t jj = (j ? j - 1 : 0); jj <= std::min(j + 1, spec.ny - 1); ++jj)
+                for (std::size_t ii = (i ? i - 1 : 0); ii <= std::min(i + 1, spec.nx - 1); ++ii) {
+                    sum += raw.at(ii, jj);
+                    ++n;
+                }
+            g.at(i, j) = static_cast<float>(sum / n);
+        }
+    return g;
+}
+
+// --- the spline gridders: one least-squares energy -------------------------
+
+namespace {
+
+struct SplineEnergy {
+    double curvature = 1;     // weight of sum(z_xx^2 + 2 z_xy^2 + z_yy^2), grid units
+    double gradient = 0;      // weight of sum(z_x^2 + z_y^2)
+    double edge_tension = -1; // >= 0: Smith & Wessel edge condition (1-T) z_nn + T z_n = 0 on the edges
+    double edge_weight = 1;
+    double sample_weight = 100;
+};
+
+GridLayer solve_spline(const Samples& s, const GridSpec& spec, const SplineEnergy& e, const char* who) {
+    if (s.size() < 3)
+        throw InputError(std::string("grid: ") + who + " needs at least 3 samples with z (got " +
+                         std::to_string(s.size()) + ")");
+    if (spec.nx < 3 || spec.ny < 3)
+        throw InputError(std::string("grid: ") + who + " needs a grid of at least 3 x 3 cells");
+    const std::size_t nx = spec.nx, ny = spec.ny, n = nx * ny;
+    auto id = [&](std::size_t i, std::size_t j) { return static_cast<int>(j * nx + i); };
+    std::vector<Eigen::Triplet<double>> trip;
+    trip.reserve(n * 48 + s.size() * 16);
+    Eigen::VectorXd rhs = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(n));
+    // Adds weight * (sum c_k z_k - b)^2 to the energy: its share of the normal equations.
+    auto row = [&](std::initializer_list<std::pair<int, double>> r, double weight, double b = 0) {
+        for (auto& [a, ca] : r) {
+            for (auto& [c, cc] : r) trip.emplace_back(a, c, weight * ca * cc);
+            if (b != 0) rhs[a] += weight * ca * b;
+        }
+    };
+    // dx may differ from dy: differences are scaled to grid units of dx.
+    const double ry = spec.dx / spec.dy, ry2 = ry * ry;
+    if (e.curvature > 0) {
+        const double w = e.curvature;
+        for (std::size_t j = 0; j < ny; ++j)
+            for (std::size_t i = 1; i + 1 < nx; ++i) row({{id(i - 1, j), 1}, {id(i, j), -2}, {id(i + 1, j), 1}}, w);
+        for (std::size_t j = 1; j + 1 < ny; ++j)
+            for (std::size_t i = 0; i < nx; ++i)
+                row({{id(i, j - 1), ry2}, {id(i, j), -2 * ry2}, {id(i, j + 1), ry2}}, w);
+        for (std::size_t j = 0; j + 1 < ny; ++j)
+            for (std::size_t i = 0; i + 1 < nx; ++i)
+                row({{id(i, j), ry}, {id(i + 1, j), -ry}, {id(i, j + 1), -ry}, {id(i + 1, j + 1), ry}}, 2 * w);
+    }
+    if (e.gradient > 0) {
+        const double w = e.gradient;
+        for (std::size_t j = 0; j < ny; ++j)
+            for (std::size_t i = 0; i + 1 < nx; ++i) row({{id(i, j), -1}, {id(i + 1, j), 1}}, w);
+        for (std::size_t j = 0; j + 1 < ny; ++j)
+            for (std::size_t i = 0; i < nx; ++i) row({{id(i, j), -ry}, {id(i, j + 1), ry}}, w);
+    }
+    if (e.edge_tension >= 0) {
+        // Smith & Wessel (1990) boundary condition, one-sided differences along the outward normal.
+        const double T = e.edge_tension, w = e.edge_weight;
+        for (std::size_t j = 0; j < ny; ++j) {
+            row({{id(0, j), (1 - T) + T}, {id(1, j), -2 * (1 - T) - T}, {id(2, j), (1 - T)}}, w);
+            row({{id(nx - 1, j), (1 - T) + T}, {id(nx - 2, j), -2 * (1 - T) - T}, {id(nx - 3, j), (1 - T)}}, w);
+        }
+        for (std::size_t i = 0; i < nx; ++i) {
+            row({{id(i, 0), (1 - T) * ry2 + T * ry}, {id(i, 1), -2 * (1 - T) * ry2 - T * ry}, {id(i, 2), (1 - T) * ry2}}, w);
+            row({{id(i, ny - 1), (1 - T) * ry2 + T * ry}, {id(i, ny - 2), -2 * (1 - T) * ry2 - T * ry},
+                 {id(i, ny - 3), (1 - T) * ry2}}, w);
+        }
+    }
+    // Samples: the bilinear interpolant of the four nodes around each sample
+    // (node = cell centre) should equal its z. Briggs used a Taylor expansion
+    // about the nearest node; bilinear weights are the same to first order.
+    const double w2 = e.sample_weight * e.sample_weight;
+    std::size_t used = 0;
+    for (std::size_t k = 0; k < s.size(); ++k) {
+        const double fx = (s.x[k] - spec.x0) / spec.dx - 0.5, fy = (s.y[k] - spec.y0) / spec.dy - 0.5;
+        if (fx < -0.5 || fy < -0.5 || fx > double(nx) - 0.5 || fy > double(ny) - 0.5) continue;  // off the grid
+        const auto i0 = static_cast<std::size_t>(std::clamp(std::floor(fx), 0.0, double(nx - 2)));
+        const auto j0 = static_cast<std::size_t>(std::clamp(std::floor(fy), 0.0, double(ny - 2)));
+        const double tx = fx - double(i0), ty = fy - double(j0);
+        row({{id(i0, j0), (1 - tx) * (1 - ty)}, {id(i0 + 1, j0), tx * (1 - ty)},
+             {id(i0, j0 + 1), (1 - tx) * ty}, {id(i0 + 1, j0 + 1), tx * ty}},
+            w2, s.z[k]);
+        ++used;
+    }
+    if (used < 3) throw InputError(std::string("grid: ") + who + ": fewer than 3 samples lie on the grid");
+    Eigen::SparseMatrix<double> A(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(n));
+    A.setFromTriplets(trip.begin(), trip.end());
+    trip.clear();
+    trip.shrink_to_fit();
+    Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver;
+    solver.compute(A);
+    if (solver.info() != Eigen::Success)
+        throw InputError(std::string("grid: ") + who + ": the system is singular (samples on one line?)");
+    Eigen::VectorXd z = solver.solve(rhs);
+    if (solver.info() != Eigen::Success || !z.allFinite())
+        throw InputError(std::string("grid: ") + who + ": the solver failed (samples on one line?)");
+    GridLayer g("elevation", spec);
+    for (std::size_t k = 0; k < n; ++k) g.values[k] = static_cast<float>(z[static_cast<Eigen::Index>(k)]);
+    return g;
+}
+
+}  // namespace
+
+GridLayer MinimumCurvatureGridder::grid(const Samples& s, const GridSpec& spec) const {
+    SplineEnergy e;
+    e.sample_weight = w_;
+    return solve_spline(s, spec, e, "mincurv");
+}
+
+TensionSplineGridder::TensionSplineGridder(double tension, bool edges_only, double sample_weight)
+    : t_(tension), edges_only_(edges_only), w_(sample_weight) {
+    if (!(t_ >= 0 && t_ <= 1)) throw OptionError("grid: tension must be in [0, 1] (got " + std::to_string(t_) + ")");
+}
+
+GridLayer TensionSplineGridder::grid(const Samples& s, const GridSpec& spec) const {
+    SplineEnergy e;
+    e.sample_weight = w_;
+    if (edges_only_) {
+        e.edge_tension = t_;
+    } else {
+        // (1 - T) L^2 z - T L z = 0 is the Euler-Lagrange equation of this energy.
+        e.curvature = 1 - t_;
+        e.gradient = t_;
+        if (t_ >= 1) e.curvature = 0;
+    }
+    return solve_spline(s, spec, e, "tension");
+}
+
+GridLayer grid_elevation(const Samples& s, const GridSpec& spec, const GridOptions& o) {
+    switch (o.method) {
+        case GridMethod::Nearest: return NearestNeighbourGridder().grid(s, spec);
+        case GridMethod::MinimumCurvature: return MinimumCurvatureGridder(o.sample_weight).grid(s, spec);
+        case GridMethod::Tension:
+            return TensionSplineGridder(o.tension, o.tension_edges_only, o.sample_weight).grid(s, spec);
+    }
+    throw OptionError("grid: unknown method");
+}
+
+// --- accuracy --------------------------------------------------------------
+
+std::vector<unsigned char> convex_hull_mask(const Samples& s, const GridSpec& spec) {
+    std::vector<unsigned char> m(spec.size(), 0);
+    if (s.size() < 3) return m;
+    // Andrew's monotone chain.
+    std::vector<std::pair<double, double>> p(s.size());
+    for (std::size_t k = 0; k < s.size(); ++k) p[k] = {s.x[k], s.y[k]};
+    std::sort(p.begin(), p.end());
+    p.erase(std::unique(p.begin(), p.end()), p.end());
+    if (p.size() < 3) return m;
+    auto cross = [](auto o, auto a, auto b) {
+        return (a.first - o.first) * (b.second - o.second) - (a.second - o.second) * (b.first - o.first);
+    };
+    std::vector<std::pair<double, double>> h(2 * p.size());
+    std::size_t k = 0;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+        while (k >= 2 && cross(h[k - 2], h[k - 1], p[i]) <= 0) --k;
+        h[k++] = p[i];
+    }
+    for (std::size_t i = p.size() - 1, t = k + 1; i > 0; --i) {
+        while (k >= t && cross(h[k - 2], h[k - 1], p[i - 1]) <= 0) --k;
+        h[k++] = p[i - 1];
+    }
+    h.resize(k - 1);  // counter-clockwise, no repeat
+    for (std::size_t j = 0; j < spec.ny; ++j)
+        for (std::size_t i = 0; i < spec.nx; ++i) {
+            const std::pair<double, double> c{spec.xc(i), spec.yc(j)};
+            bool in = true;
+            for (std::size_t a = 0; a < h.size() && in; ++a)
+                if (cross(h[a], h[(a + 1) % h.size()], c) < 0) in = false;
+            m[j * spec.nx + i] = in;
+        }
+    return m;
+}
+
+GridError grid_error(const GridLayer& g, const std::function<double(double, double)>& truth, const Samples& s) {
+    GridError e;
+    const auto mask = convex_hull_mask(s, g.spec);
+    double sa = 0, sh = 0;
+    for (std::size_t j = 0; j < g.spec.ny; ++j)
+        for (std::size_t i = 0; i < g.spec.nx; ++i) {
+            const float v = g.at(i, j);
+            if (g.is_nodata(v)) continue;
+            const double d = std::abs(double(v) - truth(g.spec.xc(i), g.spec.yc(j)));
+            sa += d * d;
+            e.max_all = std::max(e.max_all, d);
+            ++e.cells_all;
+            if (mask[j * g.spec.nx + i]) {
+                sh += d * d;
+                e.max_hull = std::max(e.max_hull, d);
+                ++e.cells_hull;
+            }
+        }
+    e.rms_all = e.cells_all ? std::sqrt(sa / double(e.cells_all)) : 0;
+    e.rms_hull = e.cells_hull ? std::sqrt(sh / double(e.cells_hull)) : 0;
+    return e;
+}
+
+nlohmann::json GridError::to_json() const {
+    return {{"rms_all", rms_all}, {"max_all", max_all}, {"cells_all", cells_all},
+            {"rms_hull", rms_hull}, {"max_hull", max_hull}, {"cells_hull", cells_hull}};
+}
+
+}  // namespace cmd::terrain
