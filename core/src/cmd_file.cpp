@@ -129,17 +129,17 @@ ShapeLayer read_shape(hid_t parent, const std::string& name, const std::string& 
             auto v = h5::read_strings(sub, "values", aw);
             check(v.size());
             for (std::size_t i = 0; i < nf; ++i)
-                L.features[i].attributes[key] = null[i] ? AttributeValue{} : AttributeValue{v[i]};
+                if (!null[i]) L.features[i].attributes[key] = v[i];  // null = absent
         } else if (type == "integer") {
             auto v = h5::read<std::int64_t>(sub, "values", aw);
             check(v.size());
             for (std::size_t i = 0; i < nf; ++i)
-                L.features[i].attributes[key] = null[i] ? AttributeValue{} : AttributeValue{v[i]};
+                if (!null[i]) L.features[i].attributes[key] = v[i];  // null = absent
         } else if (type == "real") {
             auto v = h5::read<double>(sub, "values", aw);
             check(v.size());
             for (std::size_t i = 0; i < nf; ++i)
-                L.features[i].attributes[key] = null[i] ? AttributeValue{} : AttributeValue{v[i]};
+                if (!null[i]) L.features[i].attributes[key] = v[i];  // null = absent
         } else {
             throw InputError(aw + ": unknown attribute type '" + type + "'");
         }
