@@ -14,6 +14,7 @@ function(cmd_add_plugin)
   else()
     target_link_libraries(${target} PRIVATE cmdhub_core ${P_LIBRARIES})
   endif()
+  target_compile_features(${target} PRIVATE cxx_std_20)
   set_target_properties(${target} PROPERTIES
     PREFIX "lib" OUTPUT_NAME ${target}
     CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
@@ -29,11 +30,14 @@ endfunction()
 # CMDHUB_PLUGIN_PATH points at the plugins just built (PDAL's test macro idea).
 function(cmd_add_test)
   cmake_parse_arguments(T "" "NAME;TIMEOUT" "SOURCES;LIBRARIES;LABELS;MPI_RANKS" ${ARGN})
-  add_executable(${T_NAME} ${T_SOURCES})
+  add_executable(${T_NAME} ${T_SOURCES} ${PROJECT_SOURCE_DIR}/cmake/cmd_test_env.cpp)
   target_link_libraries(${T_NAME} PRIVATE cmdhub_core GTest::gtest ${T_LIBRARIES})
   if(NOT T_MPI_RANKS)
     target_link_libraries(${T_NAME} PRIVATE GTest::gtest_main)
   endif()
+  target_compile_definitions(${T_NAME} PRIVATE CMDHUB_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                             CMDHUB_BINARY_DIR="${PROJECT_BINARY_DIR}"
+                             CMDHUB_PLUGIN_BUILD_DIR="${CMDHUB_PLUGIN_BUILD_DIR}")
   if(NOT T_TIMEOUT)
     set(T_TIMEOUT 300)
   endif()
@@ -54,7 +58,7 @@ function(cmd_add_test)
       endif()
     endforeach()
   else()
-    set(props ENVIRONMENT "${env}" TIMEOUT ${T_TIMEOUT})
+    set(props TIMEOUT ${T_TIMEOUT})  # environment: cmd_test_env.cpp
     if(T_LABELS)
       list(APPEND props LABELS "${T_LABELS}")
     endif()

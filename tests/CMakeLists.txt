@@ -1,1 +1,23 @@
 # Tests of the tools and of the hub as a whole (plugin tests live beside each plugin).
+
+# Fixture plugins, built into their own folders so that they are found only
+# when a test points --plugin-path at them.
+set(FIXTURE_DIR ${CMAKE_BINARY_DIR}/test-plugins)
+function(cmd_fixture_plugin dir kind name src)
+  add_library(cmd_${kind}_${name} MODULE ${src})
+  target_link_libraries(cmd_${kind}_${name} PRIVATE cmdhub_core)
+  set_target_properties(cmd_${kind}_${name} PROPERTIES PREFIX "lib" LIBRARY_OUTPUT_DIRECTORY ${FIXTURE_DIR}/${dir}
+                        CXX_VISIBILITY_PRESET hidden)
+endfunction()
+cmd_fixture_plugin(abi writer oldabi fixtures/abi_plugin.cpp)
+target_compile_definitions(cmd_writer_oldabi PRIVATE CMD_PLUGIN_ABI_VERSION=999)
+cmd_fixture_plugin(throwing writer throwing fixtures/throwing_plugin.cpp)
+
+cmd_add_test(NAME cli_tests SOURCES cli_test.cpp)
+add_dependencies(cli_tests cmdconvert cmd_writer_oldabi cmd_writer_throwing)
+target_compile_definitions(cli_tests PRIVATE CMDHUB_FIXTURE_DIR="${FIXTURE_DIR}")
+
+# The SDK: install, then build a plugin out of tree against it and use it.
+add_test(NAME sdk_out_of_tree_plugin
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sdk/run-sdk-test.sh ${CMAKE_BINARY_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/sdk/xyz_reader)
+set_tests_properties(sdk_out_of_tree_plugin PROPERTIES TIMEOUT 300)
