@@ -1,0 +1,679 @@
+// Tests of the DM reader (issue 3). Expected values come from the records
+// themselves as documented in DM-FORMAT.md (sheet corners, the 7301 point at
+// 632.590 m, contour elevations 578-636 m, H-record counts), from analytic
+// geometry, or from dmgen's ground truth (written independently of the
+// reader, in Python).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include <unistd.h>
+
+#include <nlohmann/json.hpp>
+
+#include "cmdhub/error.hpp"
+#include "cmdhub/plugin.hpp"
+#include "cmdhub/registry.hpp"
+#include "cmdhub/report.hpp"
+#include "dm_dataset.hpp"
+#include "dm_format.hpp"
+
+namespace fs = std::filesystem;
+using cmd::Dataset;
+using cmd::Feature;
+
+namespace {
+
+fs::path source_dir() {
+    const char* s = std::getenv("CMDHUB_SOURCE_DIR");
+    return s ? fs::path(s) : fs::path(CMDHUB_TEST_SOURCE_DIR);
+}
+fs::path data_dir() { return source_dir() / "plugins/readers/dmd/test/data"; }
+
+std::string slurp(const fs::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    std::ostringstream ss;
+    ss << in.rdbuf();
+    return ss.str();
+}
+
+std::vector<std::string> records_of(const std::string& bytes) {
+    std::vector<std::string> out;
+    std::size_t pos = 0;
+    while (pos < bytes.size()) {
+        std::size_t nl = bytes.find('\n', pos);
+        if (nl == std::string::npos) nl = bytes.size();
+        std::string r = bytes.substr(pos, nl - pos);
+        if (!r.empty() && r.back() == '\r') r.pop_back();
+        out.push_back(r);
+        pos = nl + 1;
+    }
+    return out;
+}
+std::string join_records(const std::vector<std::string>& recs) {
+    std::string s;
+    for (const auto& r : recs) s += r + "\r\n";
+    return s;
+}
+// The 9-record header group of 02JF613 in front of a slice that has none.
+std::string with_613_header(const std::string& slice_file) {
+    auto head = records_of(slurp(data_dir() / "02JF613_head.dm.part"));
+    head.resize(9);
+    return join_records(head) + slurp(data_dir() / slice_file);
+}
+
+fs::path scratch() {
+    static fs::path dir = [] {
+        fs::path d = fs::temp_directory_path() / ("dmd_test_" + std::to_string(::getpid()));
+        fs::create_directories(d);
+        return d;
+    }();
+    return dir;
+}
+
+// Runs dmgen (tools/dmgen/dmgen.py); returns its truth JSON.
+nlohmann::json dmgen(const std::string& args, const fs::path& out) {
+    const fs::path truth = out.string() + ".json";
+    const std::string cmdline = "python3 " + (source_dir() / "tools/dmgen/dmgen.py").string() + " " + args +
+                                " --output " + out.string() + " --truth " + truth.string() + " > /dev/null";
+    if (std::system(cmdline.c_str()) != 0) throw std::runtime_error("dmgen failed: " + cmdline);
+    std::ifstream in(truth);
+    return nlohmann::json::parse(in);
+}
+
+Dataset read(const std::vector<std::string>& paths, const cmd::dm::MapOptions& mo = {},
+             cmd::dm::MapStats* st_out = nullptr) {
+    std::vector<cmd::dm::File> files;
+    for (const auto& p : paths) files.push_back(cmd::dm::parse_file(p));
+    cmd::dm::MapStats st;
+    Dataset ds = cmd::dm::to_dataset(files, mo, st);
+    if (st_out) *st_out = st;
+    return ds;
+}
+
+const cmd::ShapeLayer& layer(const Dataset& ds, const std::string& name) {
+    auto it = ds.shapes.find(name);
+    if (it == ds.shapes.end()) throw std::runtime_error("no layer " + name);
+    return it->second;
+}
+
+const Feature* by_record(const cmd::ShapeLayer& l, std::int64_t record) {
+    for (const auto& f : l.features)
+        if (f.get_int("record") == record) return &f;
+    return nullptr;
+}
+
+double abs_area(const cmd::Ring& r) { return std::abs(cmd::signed_area(r)); }
+
+// The error a parse gives, or "" when it succeeds.
+std::string parse_error(const std::string& bytes, const std::string& name) {
+    try {
+        cmd::dm::parse(bytes, name);
+    } catch (const cmd::InputError& e) {
+        return e.what();
+    }
+    return "";
+}
+
+// An 84-byte record from a shorter text.
+std::string rec(std::string s) {
+    s.resize(84, ' ');
+    return s;
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------------------
+// Real records (DM-FORMAT 4).
+
+TEST(DmdReal, SheetHeader02JF711) {
+    auto f = cmd::dm::parse_file((data_dir() / "02JF711_head.dm.part").string());
+    ASSERT_EQ(f.sheets.size(), 1u);
+    const auto& h = f.sheets[0].header;
+    EXPECT_EQ(h.sheet_id, "02JF711");
+    EXPECT_EQ(h.name, "四辻");
+    EXPECT_EQ(h.title, "大分市共用空間データ");
+    EXPECT_EQ(h.map_level, 1000);
+    EXPECT_EQ(h.revisions, 1);
+    // Corners in record (b), DM-FORMAT 1.1: 02JF711 = X 7500-9000, Y 44000-46000.
+    EXPECT_EQ(h.sw_x, 7500);
+    EXPECT_EQ(h.sw_y, 44000);
+    EXPECT_EQ(h.ne_x, 9000);
+    EXPECT_EQ(h.ne_y, 46000);
+    EXPECT_EQ(h.nw_x, 9000);
+    EXPECT_EQ(h.se_y, 46000);
+    EXPECT_EQ(h.unit_code, 1);
+    EXPECT_DOUBLE_EQ(h.unit_m, 0.001);
+    EXPECT_EQ(h.record_count, 35428);  // 35437 records - 9 header records
+    EXPECT_EQ(h.neighbours[0], "02JF604");
+    EXPECT_EQ(h.neighbours[1], "02JF613");
+    EXPECT_EQ(h.neighbours[7], "02JF702");
+    // H 1100 + E21103 (83 points, 14 records) + H 2100 + E22101 #1-#5.
+    ASSERT_EQ(f.sheets[0].elements.size(), 6u);
+    const auto& e = f.sheets[0].elements[0];
+    EXPECT_EQ(e.code, 1103);
+    EXPECT_EQ(e.data_count, 83);
+    EXPECT_EQ(e.record_count, 14);
+    EXPECT_EQ(e.record, 11);
+    ASSERT_EQ(e.points.size(), 83u);
+    EXPECT_EQ(e.points[0].x, 352340);
+    EXPECT_EQ(e.points[0].y, 0);
+    EXPECT_EQ(e.points[82].x, 1041880);
+    EXPECT_EQ(e.points[82].y, 2000000);
+}
+
+TEST(DmdReal, AxesSwappedToEastNorth) {
+    Dataset ds = read({(data_dir() / "02JF711_head.dm.part").string()});
+    const auto& l = layer(ds, "code_1103");
+    ASSERT_EQ(l.features.size(), 1u);
+    const auto& r = l.features[0].parts[0];
+    // X (north) 352.340 m, Y (east) 0 from SW (7500, 44000): x = east, y = north.
+    EXPECT_NEAR(r.front().x, 44000.0, 1e-9);
+    EXPECT_NEAR(r.front().y, 7852.340, 1e-9);
+    EXPECT_NEAR(r.back().x, 46000.0, 1e-9);
+    EXPECT_NEAR(r.back().y, 8541.880, 1e-9);
+    EXPECT_EQ(ds.meta.crs_epsg, 6670);  // zone II, JGD2011
+    cmd::dm::MapOptions mo;
+    mo.jgd2000 = true;
+    EXPECT_EQ(read({(data_dir() / "02JF711_head.dm.part").string()}, mo).meta.crs_epsg, 2444);
+}
+
+TEST(DmdReal, SheetHeader02JF613AndSevenDigitX) {
+    Dataset ds = read({(data_dir() / "02JF613_head.dm.part").string()});
+    const auto& roads = layer(ds, "code_2101");
+    ASSERT_EQ(roads.features.size(), 5u);
+    const Feature* first = by_record(roads, 11);
+    ASSERT_NE(first, nullptr);
+    EXPECT_EQ(first->parts[0].size(), 80u);
+    // "1106380 634310": X 1106.380 m north of 9000, Y 634.310 m east of 44000.
+    EXPECT_NEAR(first->parts[0][0].y, 10106.380, 1e-9);
+    EXPECT_NEAR(first->parts[0][0].x, 44634.310, 1e-9);
+    EXPECT_EQ(first->get_int("figure_kind"), 15);
+    EXPECT_EQ(first->get_text("sheet"), "02JF613");
+}
+
+TEST(DmdReal, MainContoursCarryElevations578To636) {
+    const std::string bytes = with_613_header("02JF613_contours7102_slice.dm.part");
+    const fs::path p = scratch() / "613_contours.dm";
+    std::ofstream(p, std::ios::binary) << bytes;
+    cmd::dm::MapStats st;
+    Dataset ds = read({p.string()}, {}, &st);
+    const auto& c = layer(ds, "contours");
+    ASSERT_EQ(c.features.size(), 24u);  // #2517-#2540
+    std::set<std::int64_t> ids;
+    for (const auto& f : c.features) {
+        ids.insert(*f.get_int("element_id"));
+        const double z = *f.get_real("z");
+        EXPECT_GE(z, 578.0);
+        EXPECT_LE(z, 636.0);
+        EXPECT_NEAR(std::fmod(z, 2.0), 0.0, 1e-9) << "main contours are multiples of 2 m";
+        EXPECT_EQ(f.get_text("kind"), "main");
+        EXPECT_EQ(f.get_text("z_source"), "sheet");
+        for (const auto& n : f.parts[0]) EXPECT_DOUBLE_EQ(n.z, z);
+        const auto np = f.parts[0].size();
+        EXPECT_GE(np, 2u);
+        EXPECT_LE(np, 8u);
+    }
+    EXPECT_EQ(*ids.begin(), 2517);
+    EXPECT_EQ(*ids.rbegin(), 2540);
+    EXPECT_EQ(st.contours_with_z, 24);
+    // E27102 #2517: 2 points at 634.000 m, (232630, 402530) and (231910, 404940) mm.
+    const Feature* f = by_record(c, 10);
+    ASSERT_NE(f, nullptr);
+    EXPECT_EQ(f->get_int("element_id"), 2517);
+    EXPECT_DOUBLE_EQ(*f->get_real("z"), 634.0);
+    EXPECT_EQ(f->get_int("attr_value"), 634000);
+    EXPECT_EQ(f->get_int("break_kind"), 1);
+    EXPECT_NEAR(f->parts[0][0].x, 44402.530, 1e-9);
+    EXPECT_NEAR(f->parts[0][0].y, 9232.630, 1e-9);
+
+    cmd::dm::MapOptions mo;
+    mo.ignore_contour_z = true;
+    Dataset hidden = read({p.string()}, mo);
+    for (const auto& g : layer(hidden, "contours").features) {
+        EXPECT_FALSE(g.get_real("z").has_value());
+        EXPECT_FALSE(g.get_text("z_source").has_value());
+        EXPECT_FALSE(g.parts[0][0].has_z());
+    }
+}
+
+TEST(DmdReal, TriangulationPointAt632590AndSpotHeightLabels) {
+    const fs::path p = scratch() / "613_7300.dm";
+    std::ofstream(p, std::ios::binary) << with_613_header("02JF613_layer7300_slice.dm.part");
+    Dataset ds = read({p.string()});
+    const auto& pts = layer(ds, "elevation_points");
+    int control = 0, spot = 0;
+    const Feature* tri = nullptr;
+    for (const auto& f : pts.features) {
+        if (f.cls == "control_point") ++control;
+        if (f.cls == "spot_height") ++spot;
+        if (f.get_int("code") == 7301 && f.get_int("element_id") == 3) tri = &f;
+    }
+    EXPECT_EQ(control, 2);
+    EXPECT_EQ(spot, 8);  // E57312 #1, 2, 3, 5, 7, 9, 11, 13
+    ASSERT_NE(tri, nullptr);
+    EXPECT_DOUBLE_EQ(*tri->get_real("z"), 632.590);
+    EXPECT_DOUBLE_EQ(tri->parts[0][0].z, 632.590);
+    EXPECT_NEAR(tri->parts[0][0].x, 44307.110, 1e-9);
+    EXPECT_NEAR(tri->parts[0][0].y, 9444.115, 1e-9);
+    // Every height label (E7) agrees to 0.1 m with the E5 that follows it
+    // (DM-FORMAT summary), e.g. "577.1" next to 577061 mm.
+    const auto& ann = layer(ds, "annotations");
+    int checked = 0;
+    for (const auto& a : ann.features) {
+        const auto code = *a.get_int("code");
+        const auto id = *a.get_int("element_id");
+        for (const auto& f : pts.features) {
+            if (f.get_int("code") != code) continue;
+            const auto fid = *f.get_int("element_id");
+            // 7301 labels #1, #2 belong to points #3, #4; 7312 label #n to point #n+1.
+            if ((code == 7301 && fid == id + 2) || (code == 7312 && fid == id + 1)) {
+                EXPECT_NEAR(std::stod(*a.get_text("text")), *f.get_real("z"), 0.05 + 1e-9)
+                    << "label " << *a.get_text("text");
+                ++checked;
+            }
+        }
+    }
+    EXPECT_EQ(checked, 7);  // 632.6, 625.0, 577.1, 605.0, 598.3, 591.6, 631.1 (#14's point is past the slice)
+}
+
+TEST(DmdReal, FirstFifthOf02JF711MatchesLayerHeaderCounts) {
+    cmd::dm::MapStats st;
+    Dataset ds = read({(data_dir() / "02JF711_records1-6878.dm.part").string()}, {}, &st);
+    // Whole layers in the excerpt, with their H counts (DM-FORMAT 4).
+    EXPECT_EQ(layer(ds, "code_2101").features.size() + layer(ds, "code_2103").features.size(), 192u);  // H 2100
+    // H 3000: 19 elements, 18 面 + 1 線; the 線 is the edge-clipped 3001 #2.
+    const auto& b = layer(ds, "buildings");
+    ASSERT_EQ(b.features.size(), 19u);
+    EXPECT_EQ(st.building_fragments, 1);
+    EXPECT_EQ(st.buildings_closed_on_edge, 1);
+    std::set<std::int64_t> ids;
+    int ordinary = 0, shed = 0;
+    for (const auto& f : b.features) {
+        ids.insert(*f.get_int("building_id"));
+        EXPECT_GT(*f.get_int("building_id"), 0);
+        EXPECT_TRUE(cmd::is_closed(f.parts[0]));
+        EXPECT_GT(cmd::signed_area(f.parts[0]), 0.0) << "outer rings counter-clockwise";
+        if (f.get_text("type") == "ordinary") ++ordinary;
+        if (f.get_text("type") == "shed_ordinary") ++shed;
+    }
+    EXPECT_EQ(ids.size(), 19u);
+    EXPECT_EQ(ordinary, 14);
+    EXPECT_EQ(shed, 5);
+    // E23001 #2 ends twice on X = 1500000 (the north edge, 9000 m): closed
+    // along it. Its ring, by hand (mm): (1500000,598300) (1499630,598770)
+    // (1494220,594520) (1498290,589340) (1500000,590680), back along the edge.
+    const Feature* clipped = by_record(b, 972);
+    ASSERT_NE(clipped, nullptr);
+    EXPECT_EQ(clipped->get_int("clipped"), 1);
+    const double xs[] = {598.300, 598.770, 594.520, 589.340, 590.680};
+    const double ys[] = {1500.000, 1499.630, 1494.220, 1498.290, 1500.000};
+    double a2 = 0;
+    for (int k = 0; k < 5; ++k) a2 += xs[k] * ys[(k + 1) % 5] - xs[(k + 1) % 5] * ys[k];
+    EXPECT_NEAR(abs_area(clipped->parts[0]), std::abs(a2) / 2, 1e-6);
+    for (const auto& n : clipped->parts[0]) EXPECT_LE(n.y, 9000.0 + 1e-9);
+    // H 6100: 1883 slope lines; H 7100's first 337 index contours, with z.
+    std::size_t slopes = 0;
+    for (const auto& [name, l] : ds.shapes)
+        if (name.rfind("code_61", 0) == 0) slopes += l.features.size();
+    EXPECT_EQ(slopes, 1883u);
+    const auto& c = layer(ds, "contours");
+    EXPECT_EQ(c.features.size(), 337u);
+    for (const auto& f : c.features) {
+        EXPECT_EQ(f.get_text("kind"), "index");
+        const double z = *f.get_real("z");
+        // Index contours at multiples of 10 m, except 図形区分 10 (515, 575 m; DM-FORMAT 2.1).
+        if (f.get_int("figure_kind") == 0) EXPECT_NEAR(std::fmod(z, 10.0), 0.0, 1e-9) << z;
+    }
+    // E6 direction elements: 7 of 4219 (H 4200) and 1 of 5241 as 2-point lines;
+    // 4219 has an E1 as well, so its layers are split by geometry.
+    EXPECT_EQ(layer(ds, "code_4219_polyline").features.size(), 7u);
+    EXPECT_EQ(layer(ds, "code_4219_polygon").features.size(), 1u);
+    EXPECT_EQ(layer(ds, "annotations").features.size(), 23u);  // the 7101 labels (H 7100: 注記 23)
+    EXPECT_EQ(ds.meta.crs_epsg, 6670);
+}
+
+// ---------------------------------------------------------------------------
+// Tolerated variants (DM-FORMAT 1.1).
+
+TEST(DmdTolerance, BomLfOnlyAndEofMarkParseAlike) {
+    const std::string orig = slurp(data_dir() / "02JF711_head.dm.part");
+    std::string lf;
+    for (char c : orig)
+        if (c != '\r') lf += c;
+    const auto ref = cmd::dm::parse(orig, "orig");
+    for (const std::string& variant : {"\xEF\xBB\xBF" + orig, lf, orig + "\x1A", "\xEF\xBB\xBF" + lf + "\x1A",
+                                       orig.substr(0, orig.size() - 2)}) {
+        const auto f = cmd::dm::parse(variant, "variant");
+        ASSERT_EQ(f.sheets.size(), 1u);
+        ASSERT_EQ(f.sheets[0].elements.size(), ref.sheets[0].elements.size());
+        EXPECT_EQ(f.records, ref.records);
+        const auto& a = f.sheets[0].elements[0].points;
+        const auto& b = ref.sheets[0].elements[0].points;
+        ASSERT_EQ(a.size(), b.size());
+        for (std::size_t k = 0; k < a.size(); ++k) EXPECT_EQ(a[k].x, b[k].x);
+    }
+    EXPECT_TRUE(cmd::dm::parse("\xEF\xBB\xBF" + orig, "v").had_bom);
+    EXPECT_TRUE(cmd::dm::parse(lf, "v").lf_only);
+    EXPECT_TRUE(cmd::dm::parse(orig + "\x1A", "v").had_eof_mark);
+}
+
+// ---------------------------------------------------------------------------
+// Malformed input: one line naming file and record number, no crash.
+
+class DmdMalformed : public ::testing::Test {
+protected:
+    std::vector<std::string> recs = records_of(slurp(data_dir() / "02JF711_head.dm.part"));
+    void expect(const std::vector<std::string>& r, const std::string& record, const std::string& problem) {
+        const std::string msg = parse_error(join_records(r), "bad.dm");
+        ASSERT_FALSE(msg.empty()) << "no error for: " << problem;
+        EXPECT_EQ(msg.find('\n'), std::string::npos) << msg;
+        EXPECT_EQ(msg.rfind("bad.dm: record " + record + ": ", 0), 0u) << msg;
+        EXPECT_NE(msg.find(problem), std::string::npos) << msg;
+    }
+};
+
+TEST_F(DmdMalformed, TruncatedElement) {
+    // E21103 at record 11 needs 14 coordinate records; cut after 5.
+    recs.resize(16);
+    expect(recs, "11", "announces 14 following records, but the file ends after 5");
+}
+
+TEST_F(DmdMalformed, CountBeyondEndOfFile) {
+    // Last element E22101 #5 (record 63, 5 records): ask for 9999.
+    ASSERT_EQ(recs[62].substr(0, 6), "E22101");
+    recs[62].replace(31, 4, "9999");
+    expect(recs, "63", "announces 9999 following records");
+}
+
+TEST_F(DmdMalformed, RecordCountNotMatchingDataCount) {
+    recs[10].replace(31, 4, "  13");  // 83 points need 14 records
+    expect(recs, "11", "record count 13 does not match data count 83");
+}
+
+TEST_F(DmdMalformed, NonNumericField) {
+    recs[10].replace(27, 4, "  8x");
+    expect(recs, "11", "data count (bytes 27-30) is not a number: '  8x'");
+    recs = records_of(slurp(data_dir() / "02JF711_head.dm.part"));
+    recs[13].replace(14, 7, "  3a431");  // a coordinate
+    expect(recs, "14", "coordinate X (bytes 14-20) is not a number");
+}
+
+TEST_F(DmdMalformed, WrongRecordLength) {
+    recs[20].pop_back();
+    expect(recs, "21", "record is 83 bytes long, a DM record has 84");
+    recs = records_of(slurp(data_dir() / "02JF711_head.dm.part"));
+    recs[3] += "  ";
+    expect(recs, "4", "record is 86 bytes long");
+}
+
+TEST_F(DmdMalformed, UnknownRecordType) {
+    ASSERT_EQ(recs[25].substr(0, 2), "H ");
+    recs[25][0] = 'Q';
+    expect(recs, "26", "unknown record type 'Q '");
+}
+
+TEST_F(DmdMalformed, CoordinatesOutsideTheSheet) {
+    // 2D slot 2 of record 12 (E21103's first coordinate record): X = 9,999,999 mm.
+    recs[11].replace(14, 7, "9999999");
+    expect(recs, "12", "point 2 (X 9999.999 m, Y 8.440 m from the south-west corner) lies outside the sheet");
+}
+
+TEST_F(DmdMalformed, TruncatedHeaderAndUnknownUnit) {
+    std::vector<std::string> head(recs.begin(), recs.begin() + 5);
+    expect(head, "5", "the file ends inside the sheet header group");
+    recs[1].replace(44, 3, "  7");
+    expect(recs, "2", "unknown coordinate unit code 7");
+    EXPECT_NE(parse_error("", "empty.dm").find("empty.dm: empty file"), std::string::npos);
+}
+
+// ---------------------------------------------------------------------------
+// E3 circles and E4 arcs, densified; checked against the analytic circle.
+
+TEST(DmdGeometry, CirclesAndArcsKeptAndDensified) {
+    auto head = records_of(slurp(data_dir() / "02JF613_head.dm.part"));
+    head.resize(9);
+    // Circle through (X,Y) = (100,110), (110,100), (100,90) m: centre (100,100), r = 10.
+    head.push_back(rec("H 5200 0   0   0 1    2"));
+    head.push_back(rec("E35201 0   0   1 2 02350 00   3   1      0      0      0"));
+    head.push_back(rec(" 100000 110000 110000 100000 100000  90000      0      0      0      0      0      0"));
+    // Arc from (200,100) through (210,110) to (200,120): centre (200,110), r = 10, half circle.
+    head.push_back(rec("E45201 0   0   2 2 02350 00   3   1      0      0      0"));
+    head.push_back(rec(" 200000 100000 210000 110000 200000 120000      0      0      0      0      0      0"));
+    const fs::path p = scratch() / "circles.dm";
+    std::ofstream(p, std::ios::binary) << join_records(head);
+    cmd::dm::MapOptions mo;
+    mo.arc_step_deg = 10;
+    cmd::dm::MapStats st;
+    Dataset ds = read({p.string()}, mo, &st);
+    EXPECT_EQ(st.circles, 1);
+    EXPECT_EQ(st.arcs, 1);
+    const auto& l = layer(ds, "code_5201");
+    ASSERT_EQ(l.features.size(), 2u);
+    const auto& circle = l.features[0];
+    EXPECT_EQ(circle.get_text("shape"), "circle");
+    EXPECT_NEAR(*circle.get_real("center_x"), 44100.0, 1e-6);  // east
+    EXPECT_NEAR(*circle.get_real("center_y"), 9100.0, 1e-6);   // north
+    EXPECT_NEAR(*circle.get_real("radius"), 10.0, 1e-9);
+    const auto& cr = circle.parts[0];
+    EXPECT_TRUE(cmd::is_closed(cr, 1e-9));
+    EXPECT_EQ(cr.size(), 37u);  // 360 degrees in 10-degree steps, closed
+    for (const auto& n : cr) EXPECT_NEAR(std::hypot(n.x - 44100.0, n.y - 9100.0), 10.0, 1e-9);
+    // Area of the inscribed 36-gon: (n/2) r^2 sin(2 pi / n).
+    EXPECT_NEAR(abs_area(cr), 18 * 100 * std::sin(2 * M_PI / 36), 1e-6);
+    const auto& arc = l.features[1];
+    EXPECT_EQ(arc.get_text("shape"), "arc");
+    const auto& ar = arc.parts[0];
+    EXPECT_EQ(ar.size(), 19u);  // 180 degrees in 10-degree steps
+    EXPECT_NEAR(ar.front().x, 44100.0, 1e-9);
+    EXPECT_NEAR(ar.front().y, 9200.0, 1e-9);
+    EXPECT_NEAR(ar.back().x, 44120.0, 1e-9);
+    EXPECT_NEAR(ar.back().y, 9200.0, 1e-9);
+    for (const auto& n : ar) {
+        EXPECT_NEAR(std::hypot(n.x - 44110.0, n.y - 9200.0), 10.0, 1e-9);
+        EXPECT_GE(n.y, 9200.0 - 1e-9) << "the arc bulges north, through its middle point";
+    }
+}
+
+// ---------------------------------------------------------------------------
+// Generated sheets against dmgen's ground truth.
+
+TEST(DmdGenerated, RoundTripWithinOneCoordinateUnit) {
+    const fs::path p = scratch() / "gen.dm";
+    const auto truth = dmgen("--sheet 09LD013 --truth-vertices --seed 3", p);
+    cmd::dm::MapStats st;
+    Dataset ds = read({p.string()}, {}, &st);
+    const double unit = truth["sheet"]["unit_m"];
+    const auto& c = layer(ds, "contours");
+    ASSERT_EQ(c.features.size(), truth["contours"].size());
+    std::size_t vertices = 0;
+    for (const auto& tc : truth["contours"]) {
+        const Feature* f = by_record(c, tc["record"]);
+        ASSERT_NE(f, nullptr) << tc["record"];
+        EXPECT_NEAR(*f->get_real("z"), tc["z"].get<double>(), unit);
+        EXPECT_EQ(f->get_int("code"), tc["code"].get<int>());
+        const auto& tv = tc["vertices"];
+        ASSERT_EQ(f->parts[0].size(), tv.size());
+        for (std::size_t k = 0; k < tv.size(); ++k) {
+            EXPECT_LE(std::abs(f->parts[0][k].x - tv[k][0].get<double>()), unit);
+            EXPECT_LE(std::abs(f->parts[0][k].y - tv[k][1].get<double>()), unit);
+            ++vertices;
+        }
+    }
+    EXPECT_GT(vertices, 1000u);
+    const auto& pts = layer(ds, "elevation_points");
+    ASSERT_EQ(pts.features.size(), truth["points"].size());
+    for (const auto& tp : truth["points"]) {
+        const Feature* f = by_record(pts, tp["record"]);
+        ASSERT_NE(f, nullptr);
+        EXPECT_NEAR(f->parts[0][0].x, tp["x"].get<double>(), unit);
+        EXPECT_NEAR(f->parts[0][0].y, tp["y"].get<double>(), unit);
+        EXPECT_NEAR(*f->get_real("z"), tp["z"].get<double>(), unit);
+    }
+    // Buildings: one polygon each; inside ones with the true area, clipped
+    // ones closed along the sheet edge with the area of the clipped truth.
+    const auto& b = layer(ds, "buildings");
+    ASSERT_EQ(b.features.size(), truth["buildings"].size());
+    int clipped = 0;
+    for (const auto& tb : truth["buildings"]) {
+        const Feature* f = by_record(b, tb["elements"][0]["record"]);
+        ASSERT_NE(f, nullptr);
+        EXPECT_EQ(f->get_text("type"), tb["type"].get<std::string>());
+        double perimeter = 0;
+        const auto& r = f->parts[0];
+        for (std::size_t k = 1; k < r.size(); ++k) perimeter += std::hypot(r[k].x - r[k - 1].x, r[k].y - r[k - 1].y);
+        // Rounding each vertex by at most half a unit moves the area by at most perimeter * unit.
+        EXPECT_NEAR(abs_area(r), tb["clipped_area"].get<double>(), perimeter * unit) << tb["id"];
+        if (tb["in_sheet"] == "clipped") {
+            ++clipped;
+            EXPECT_EQ(f->get_int("clipped"), 1);
+        }
+    }
+    EXPECT_GT(clipped, 0);
+    EXPECT_EQ(st.buildings_closed_on_edge, clipped);
+    EXPECT_EQ(st.buildings_closed_straight, 0);
+    // Full-width building names (8131, Shift_JIS) decode: "建物" + digits.
+    int names = 0;
+    for (const auto& a : layer(ds, "annotations").features)
+        if (a.get_int("code") == 8131) {
+            EXPECT_EQ(a.get_text("text")->rfind("建物", 0), 0u);
+            ++names;
+        }
+    EXPECT_GT(names, 0);
+}
+
+TEST(DmdGenerated, CentimetreUnitAndContoursWithoutZ) {
+    const fs::path p = scratch() / "gen_cm.dm";
+    const auto truth = dmgen("--sheet 09LD013 --unit cm --no-contour-z --lf --bom --eof-mark --seed 4", p);
+    cmd::dm::MapStats st;
+    Dataset ds = read({p.string()}, {}, &st);
+    EXPECT_EQ(st.contours_with_z, 0);
+    EXPECT_EQ(static_cast<std::size_t>(st.contours_without_z), truth["contours"].size());
+    for (const auto& f : layer(ds, "contours").features) EXPECT_FALSE(f.get_real("z").has_value());
+    for (const auto& tp : truth["points"]) {
+        const Feature* f = by_record(layer(ds, "elevation_points"), tp["record"]);
+        ASSERT_NE(f, nullptr);
+        EXPECT_NEAR(f->parts[0][0].x, tp["x"].get<double>(), 0.01);
+        EXPECT_NEAR(*f->get_real("z"), tp["z"].get<double>(), 0.01);
+    }
+}
+
+// Two adjacent sheets of one town: outlines cut by the shared edge become one
+// polygon with the true area; contours cut there are joined.
+TEST(DmdGenerated, TwoSheetsJoinAcrossTheSharedEdge) {
+    const fs::path a = scratch() / "09LD013.dm", b = scratch() / "09LD014.dm";
+    // 09LD013 and 09LD014 are the SW and SE quarters of 1/5000 sheet 09LD01.
+    const std::string town = "--town -36000 -33000 -32000 -31500 --seed 7 --edge-buildings 4 --buildings 30";
+    const auto ta = dmgen("--sheet 09LD013 " + town, a);
+    const auto tb = dmgen("--sheet 09LD014 " + town, b);
+    const double shared_x = ta["sheet"]["east"].get<double>();
+    ASSERT_EQ(shared_x, tb["sheet"]["west"].get<double>());
+    cmd::dm::MapStats st;
+    Dataset ds = read({a.string(), b.string()}, {}, &st);
+
+    std::map<int, nlohmann::json> truth_b;  // every building of the two sheets, by id
+    for (const auto* t : {&ta, &tb})
+        for (const auto& x : (*t)["buildings"]) truth_b[x["id"].get<int>()] = x;
+    const auto& bl = layer(ds, "buildings");
+    EXPECT_EQ(bl.features.size(), truth_b.size());
+    int across = 0, crossing = 0;
+    for (const auto& [id, t] : truth_b) {
+        double xmin = 1e300, xmax = -1e300, ymin = 1e300, ymax = -1e300;
+        for (const auto& p : t["ring"]) {
+            xmin = std::min(xmin, p[0].get<double>());
+            xmax = std::max(xmax, p[0].get<double>());
+            ymin = std::min(ymin, p[1].get<double>());
+            ymax = std::max(ymax, p[1].get<double>());
+        }
+        const bool on_shared = xmin < shared_x && xmax > shared_x;
+        const bool in_union = xmin > -36000 && xmax < -32000 && ymin > -33000 && ymax < -31500;
+        if (on_shared) ++crossing;
+        if (!(on_shared && in_union)) continue;
+        ++across;
+        // Find the polygon holding the truth's centroid.
+        double cx = 0, cy = 0;
+        for (const auto& p : t["ring"]) cx += p[0].get<double>(), cy += p[1].get<double>();
+        cx /= t["ring"].size();
+        cy /= t["ring"].size();
+        int hits = 0;
+        for (const auto& f : bl.features) {
+            if (!cmd::contains(f.parts, cx, cy)) continue;
+            ++hits;
+            EXPECT_GE(f.get_int("joined_parts").value_or(0), 2);
+            EXPECT_EQ(f.get_int("clipped"), 0);
+            EXPECT_NEAR(abs_area(f.parts[0]), t["area"].get<double>(), 0.05) << id;
+        }
+        EXPECT_EQ(hits, 1) << "building " << id << " must be one polygon";
+    }
+    EXPECT_GE(across, 3);
+    EXPECT_EQ(st.buildings_joined, crossing);
+    std::set<std::int64_t> ids;
+    for (const auto& f : bl.features) ids.insert(*f.get_int("building_id"));
+    EXPECT_EQ(ids.size(), bl.features.size());
+
+    // No contour ends on the shared edge once joined (the terrain is continuous).
+    const auto ends_on_shared = [&](const Dataset& d) {
+        int n = 0;
+        for (const auto& f : layer(d, "contours").features)
+            for (const auto* e : {&f.parts[0].front(), &f.parts[0].back()})
+                if (std::abs(e->x - shared_x) < 0.01 && e->y > -33000 + 0.01 && e->y < -31500 - 0.01) ++n;
+        return n;
+    };
+    EXPECT_GT(ends_on_shared(read({a.string()})), 0);
+    EXPECT_EQ(ends_on_shared(ds), 0);
+    EXPECT_GT(st.contour_fragments_joined, 0);
+}
+
+TEST(DmdGenerated, SheetsOfDifferentZonesRefused) {
+    const fs::path a = scratch() / "z9.dm", b = scratch() / "z10.dm";
+    dmgen("--sheet 09LD013 --buildings 2 --spot-heights 1", a);
+    dmgen("--sheet 10LD013 --buildings 2 --spot-heights 1", b);
+    try {
+        read({a.string(), b.string()});
+        FAIL() << "no error";
+    } catch (const cmd::InputError& e) {
+        EXPECT_NE(std::string(e.what()).find("zone 10"), std::string::npos) << e.what();
+    }
+}
+
+// ---------------------------------------------------------------------------
+// Through the plugin registry, as cmdconvert uses it.
+
+TEST(DmdPlugin, LoadsAndReportsThroughTheRegistry) {
+    cmd::PluginRegistry reg(cmd::PluginRegistry::default_search_path({}));
+    auto rec = reg.describe("dmd");
+    EXPECT_EQ(rec.info.kind, cmd::PluginKind::Reader);
+    std::set<std::string> opts;
+    for (const auto& o : rec.options) opts.insert(o.name);
+    EXPECT_TRUE(opts.count("ignore-contour-z"));
+    EXPECT_TRUE(opts.count("datum"));
+    auto reader = reg.reader("dmd");
+    EXPECT_TRUE(reader->identify(data_dir() / "02JF711_head.dm.part"));
+    EXPECT_FALSE(reader->identify(source_dir() / "plugins/readers/dmd/CMakeLists.txt"));
+    cmd::OptionSet os("dmd");
+    reader->declare_options(os);
+    os.set("datum", "JGD2000");
+    cmd::Report report;
+    report.quiet = true;
+    cmd::Context ctx{report};
+    Dataset ds = reader->read({data_dir() / "02JF711_records1-6878.dm.part"}, ctx);
+    EXPECT_EQ(ds.meta.crs_epsg, 2444);  // JGD2000 zone II, as the sample's geojson
+    ASSERT_EQ(ds.meta.provenance.size(), 1u);
+    EXPECT_NE(ds.meta.provenance[0].options.find("datum=JGD2000"), std::string::npos);
+    const auto& j = report.json["dmd"];
+    EXPECT_EQ(j["records"].get<int>(), 6878);
+    EXPECT_EQ(j["buildings"]["polygons"].get<int>(), 19);
+    EXPECT_EQ(j["layers"]["contours"].get<int>(), 337);
+
+    cmd::OptionSet bad("dmd");
+    auto r2 = reg.reader("dmd");
+    r2->declare_options(bad);
+    bad.set("datum", "WGS84");
+    EXPECT_THROW(r2->read({data_dir() / "02JF711_head.dm.part"}, ctx), cmd::Error);
+}
