@@ -1,0 +1,19 @@
+# The SPH solver. The scheme is a static library so that the tests and the
+# benchmark drive it directly; the plugin is a thin wrapper around it.
+add_library(cmd_sph_engine STATIC
+  src/case_config.cpp src/cell_list.cpp src/particle_set.cpp src/simulation.cpp src/run.cpp
+  src/validation_models.cpp)
+target_include_directories(cmd_sph_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(cmd_sph_engine PUBLIC cmdhub_core)
+target_compile_options(cmd_sph_engine PRIVATE -Wall -Wextra)
+set_target_properties(cmd_sph_engine PROPERTIES POSITION_INDEPENDENT_CODE ON
+                      CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
+
+cmd_add_plugin(KIND solver NAME sph SOURCES src/sph_plugin.cpp LIBRARIES cmd_sph_engine)
+
+if(CMDHUB_BUILD_TESTS)
+  add_subdirectory(test)
+endif()
+if(CMDHUB_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

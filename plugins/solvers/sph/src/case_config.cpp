@@ -1,0 +1,156 @@
+#include "case_config.hpp"
+
+#include <cmath>
+#include <sstream>
+
+#include "cmdhub/error.hpp"
+
+namespace cmd::sph {
+
+void CaseConfig::declare(OptionSet& s) {
+    s.add("time.end", "simulated time to run to, s", end, 1.0);
+    s.add("time.dt", "fixed time step, s; 0: dt = alpha d0 / c0", dt, 0.0);
+    s.add("time.alpha", "Courant number in dt = alpha d0 / c0 (SPEC 10: <= 0.25)", alpha, 0.25);
+    s.add("time.adaptive", "shorten dt where forces or viscosity need it (Monaghan 1992, Morris 1997); beyond the paper", adaptive, false);
+    s.add("time.dt_min", "a time step below this stops the run as a fault, s", dt_min, 1e-9);
+    s.add("time.max_steps", "stop after this many steps; 0: no limit", max_steps, std::int64_t{0});
+    s.add("time.output_every", "snapshot interval, s of simulated time; 0: first and last state only", output_every, 0.0);
+    s.add("time.checkpoint_every", "checkpoint interval, s of simulated time; 0: none", checkpoint_every, 0.0);
+    s.add("time.progress_every", "progress line interval, s of wall-clock time", progress_every, 5.0);
+    s.add("fluid.rho0", "reference density, kg/m^3", rho0, 1000.0);
+    s.add("fluid.nu", "kinematic viscosity, m^2/s", nu, 1e-6);
+    s.add("fluid.c0", "speed of sound, m/s; 0: c0 = 10 max_speed", c0, 0.0);
+    s.add("fluid.max_speed", "expected maximum flow speed, m/s (c0 = 10 max_speed when c0 is 0)", max_speed, 0.0);
+    s.add("fluid.gamma", "Tait exponent", gamma, 7.0);
+    s.add("fluid.hydrostatic_start", "start with hydrostatic density below each fluid body's top (when gravity is not 0)", hydrostatic_start, true);
+    s.add("sph.h_factor", "smoothing length h = h_factor d0", h_factor, 1.2);
+    s.add("sph.xsph_epsilon", "XSPH epsilon (Monaghan 1989); 0: off", xsph_epsilon, 0.5);
+    s.add("sph.cell_factor", "neighbour cell size = cell_factor h (>= 2)", cell_factor, 2.5);
+    s.add("sph.artificial_viscosity", "Monaghan artificial viscosity alpha; 0: off", artificial_viscosity, 0.0);
+    s.add("sph.density_diffusion", "delta-SPH density diffusion delta (Molteni & Colagrossi 2009, 0.1 usual); 0: off", density_diffusion, 0.0);
+    s.add("sph.reorder_every", "reorder particles by cell every this many steps (memory locality); 0: never", reorder_every, 100);
+    s.add("sph.no_slip_beta_max", "cap on beta = 1 + d_B / d_A in the Morris et al. (1997) no-slip extrapolation (their 1.5)", no_slip_beta_max, 1.5);
+    s.add("sph.viscosity_lattice_correction", "divide nu by the Morris operator's d0-lattice sum (0.973 at h = 1.2 d0), so that the discrete viscosity equals nu; beyond the paper", viscosity_lattice_correction, false);
+    s.add("sph.dimensions", "3; or 2 for a model in the x-z plane (all y equal, 2D kernel)", dimensions, 3);
+    s.add("forces.gravity", "gravity, m/s^2 (x y z)", gravity, {0, 0, -9.81});
+    s.add("forces.body_force", "body force per unit mass, m/s^2 (x y z)", body_force, {0, 0, 0});
+    s.add("domain.periodic", "periodic axes, any of x y z", periodic, "");
+    s.add("domain.open", "open sides, any of x- x+ y- y+ z- z+: fluid leaving them is removed and counted", open, "");
+    s.add("domain.min", "domain box minimum (x y z), m; default: the model's bounds, less d0/2 on periodic axes, less 10 h on others", min, {});
+    s.add("domain.max", "domain box maximum (x y z), m; default: as domain.min", max, {});
+    s.add_repeatable("boundary.*.velocity", "prescribed velocity of boundary group GROUP ([boundary.GROUP] velocity = vx vy vz), m/s; default 0 0 0", boundary_velocity);
+    s.add_repeatable("boundary.*.wall_point", "a point on the wall of boundary group GROUP: turns on Morris et al. (1997) no-slip extrapolation for it, m", boundary_wall_point);
+    s.add_repeatable("boundary.*.wall_normal", "the wall's normal, pointing into the fluid (with wall_point); default 0 0 1", boundary_wall_normal);
+    s.add("restart.from", "checkpoint file (checkpoint.json) to continue from; empty: start from the model", restart_from, "");
+    s.add("parallel.rebalance_ratio", "re-balance when min/max fluid particles per rank falls below this (multi-rank runs, issue 7)", rebalance_ratio, 0.97);
+}
+
+namespace {
+
+[[noreturn]] void bad(const std::string& key, const std::string& why) {
+    throw OptionError("sph: " + key + ": " + why);
+}
+
+// "GROUP:value" as cmdsolve passes a [boundary.GROUP] key.
+std::pair<std::int32_t, std::vector<double>> group_value(const std::string& key,
+                                                         const std::string& text,
+                                                         std::size_t count) {
+    const auto colon = text.find(':');
+    if (colon == std::string::npos) bad(key, "expected GROUP:VALUE, got '" + text + "'");
+    const std::string g = text.substr(0, colon);
+    std::int64_t group = 0;
+    try {
+        group = parse_integer(g, key);
+    } catch (const Error&) {
+        bad(key, "boundary group '" + g + "' is not an integer (the particle file's group numbers)");
+    }
+    const std::string what = "boundary." + g + key.substr(key.rfind('.'));
+    auto v = parse_real_list(text.substr(colon + 1), what);
+    if (v.size() != count) bad(what, "expected " + std::to_string(count) + " numbers");
+    return {static_cast<std::int32_t>(group), v};
+}
+
+}  // namespace
+
+void CaseConfig::finalize() {
+    if (!(end > 0)) bad("time.end", "must be > 0");
+    if (dt < 0) bad("time.dt", "must be >= 0");
+    if (!(alpha > 0)) bad("time.alpha", "must be > 0");
+    if (output_every < 0) bad("time.output_every", "must be >= 0");
+    if (checkpoint_every < 0) bad("time.checkpoint_every", "must be >= 0");
+    if (!(rho0 > 0)) bad("fluid.rho0", "must be > 0");
+    if (nu < 0) bad("fluid.nu", "must be >= 0");
+    if (c0 < 0) bad("fluid.c0", "must be >= 0");
+    if (max_speed < 0) bad("fluid.max_speed", "must be >= 0");
+    if (!(sound_speed() > 0)) bad("fluid.c0", "give fluid.c0 or fluid.max_speed (c0 = 10 max_speed)");
+    if (!(gamma >= 1)) bad("fluid.gamma", "must be >= 1");
+    if (!(h_factor > 0)) bad("sph.h_factor", "must be > 0");
+    if (xsph_epsilon < 0 || xsph_epsilon > 1) bad("sph.xsph_epsilon", "must be in [0, 1]");
+    if (!(cell_factor >= 2)) bad("sph.cell_factor", "must be >= 2 (a cell must hold the kernel support 2h)");
+    if (artificial_viscosity < 0) bad("sph.artificial_viscosity", "must be >= 0");
+    if (density_diffusion < 0) bad("sph.density_diffusion", "must be >= 0");
+    if (!(no_slip_beta_max >= 1)) bad("sph.no_slip_beta_max", "must be >= 1");
+    if (reorder_every < 0) bad("sph.reorder_every", "must be >= 0");
+    if (dimensions != 2 && dimensions != 3) bad("sph.dimensions", "must be 2 or 3");
+    if (gravity.size() != 3) bad("forces.gravity", "expected 3 numbers");
+    if (body_force.size() != 3) bad("forces.body_force", "expected 3 numbers");
+    if (!min.empty() && min.size() != 3) bad("domain.min", "expected 3 numbers");
+    if (!max.empty() && max.size() != 3) bad("domain.max", "expected 3 numbers");
+    if (!min.empty() && !max.empty())
+        for (int a = 0; a < 3; ++a)
+            if (!(max[a] > min[a])) bad("domain.max", "must be greater than domain.min on every axis");
+    if (rebalance_ratio <= 0 || rebalance_ratio > 1) bad("parallel.rebalance_ratio", "must be in (0, 1]");
+
+    is_periodic = {false, false, false};
+    {
+        std::istringstream in(periodic);
+        std::string w;
+        while (in >> w) {
+            if (w == "x") is_periodic[0] = true;
+            else if (w == "y") is_periodic[1] = true;
+            else if (w == "z") is_periodic[2] = true;
+            else bad("domain.periodic", "unknown axis '" + w + "' (any of x y z)");
+        }
+    }
+    is_open = {};
+    {
+        std::istringstream in(open);
+        std::string w;
+        const char* names[6] = {"x-", "x+", "y-", "y+", "z-", "z+"};
+        while (in >> w) {
+            int k = -1;
+            for (int s = 0; s < 6; ++s)
+                if (w == names[s]) k = s;
+            if (k < 0) bad("domain.open", "unknown side '" + w + "' (any of x- x+ y- y+ z- z+)");
+            if (is_periodic[k / 2]) bad("domain.open", "side " + w + " is on a periodic axis");
+            is_open[k] = true;
+        }
+    }
+    if (dimensions == 2 && is_periodic[1]) bad("domain.periodic", "y cannot be periodic with sph.dimensions = 2");
+
+    groups.clear();
+    for (const auto& t : boundary_velocity) {
+        auto [g, v] = group_value("boundary.*.velocity", t, 3);
+        groups[g].velocity = {v[0], v[1], v[2]};
+    }
+    for (const auto& t : boundary_wall_point) {
+        auto [g, v] = group_value("boundary.*.wall_point", t, 3);
+        groups[g].has_wall = true;
+        groups[g].wall_point = {v[0], v[1], v[2]};
+    }
+    for (const auto& t : boundary_wall_normal) {
+        auto [g, v] = group_value("boundary.*.wall_normal", t, 3);
+        const double n = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+        if (!(n > 0)) bad("boundary." + std::to_string(g) + ".wall_normal", "must not be 0 0 0");
+        groups[g].wall_normal = {v[0] / n, v[1] / n, v[2] / n};
+    }
+    for (const auto& [g, b] : groups)
+        if (!b.has_wall) {
+            // A normal without a point says nothing; a point with the default normal is fine.
+            for (const auto& t : boundary_wall_normal)
+                if (t.rfind(std::to_string(g) + ":", 0) == 0)
+                    bad("boundary." + std::to_string(g) + ".wall_normal", "needs wall_point too");
+        }
+}
+
+}  // namespace cmd::sph

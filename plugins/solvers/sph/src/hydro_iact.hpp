@@ -1,0 +1,112 @@
+#pragma once
+// What one particle pair does (SWIFT's hydro_iact idea): pure functions of the
+// pair's separation and the two particles' fields, accumulating into particle
+// i only (the non-symmetric form, which also serves pairs with a ghost). Which
+// pairs are visited is decided elsewhere (simulation.cpp).
+//
+// Notation of SPEC 10: r_ij = x_i - x_j, v_ij = v_i - v_j, grad_i W_ij =
+// F(r) r_ij with F = (dW/dr)/r <= 0.
+#include "cubic_spline_kernel.hpp"
+
+namespace cmd::sph {
+
+struct HydroParams {
+    CubicSplineKernel kernel{1.0};
+    double nu = 1e-6;             // kinematic viscosity, m^2/s
+    double c0 = 10.0;             // speed of sound, m/s
+    double eta2 = 0.01;           // 0.01 h^2, keeps 1/r^2 finite (Morris 1997 eq. 8)
+    double xsph_epsilon = 0.5;    // Monaghan 1989
+    double av_alpha = 0.0;        // Monaghan 1992 artificial viscosity; 0 = off
+    double delta = 0.0;           // Molteni & Colagrossi 2009 density diffusion; 0 = off
+};
+
+// The fields of one particle that a pair reads.
+struct PairView {
+    double rho, p, mass;
+    double vx, vy, vz;
+};
+
+// Rates of a fluid particle, summed over its neighbours.
+struct FluidRates {
+    double drho = 0;             // d rho / dt
+    double ax = 0, ay = 0, az = 0;  // d v / dt without gravity and body force
+    double ux = 0, uy = 0, uz = 0;  // XSPH correction to d x / dt
+};
+
+// Continuity equation (Monaghan 1994 eq. 2.4): d rho_i/dt += m_j v_ij . grad_i W_ij.
+inline double continuity_term(double F, double dx, double dy, double dz, const PairView& i,
+                              const PairView& j) {
+    return j.mass * F * ((i.vx - j.vx) * dx + (i.vy - j.vy) * dy + (i.vz - j.vz) * dz);
+}
+
+// Fluid particle i and any neighbour j. `wx, wy, wz` is the v_ij used in the
+// viscous term: v_i - v_j, or for a boundary neighbour with Morris et al.
+// (1997) no-slip extrapolation beta (v_i - v_wall).
+inline void iact_fluid(const HydroParams& P, double r, double dx, double dy, double dz,
+                       const PairView& i, const PairView& j, bool j_is_fluid, double wx,
+                       double wy, double wz, FluidRates& out) {
+    const double F = P.kernel.F(r);
+    const double r2 = r * r;
+    const double vdotr = (i.vx - j.vx) * dx + (i.vy - j.vy) * dy + (i.vz - j.vz) * dz;
+    out.drho += j.mass * F * vdotr;
+
+    // Symmetric pressure term (Monaghan 1994 eq. 2.5).
+    double s = -j.mass * (i.p / (i.rho * i.rho) + j.p / (j.rho * j.rho));
+    // Artificial viscosity Pi_ij (Monaghan 1992 eq. 4.1, beta = 0), approaching pairs only.
+    if (P.av_alpha > 0 && vdotr < 0) {
+        const double mu = P.kernel.h() * vdotr / (r2 + P.eta2);
+        s -= j.mass * (-P.av_alpha * P.c0 * mu / (0.5 * (i.rho + j.rho)));
+    }
+    out.ax += s * F * dx;
+    out.ay += s * F * dy;
+    out.az += s * F * dz;
+
+    // Laminar viscosity (Morris, Fox & Zhu 1997 eq. 8 with mu = rho nu):
+    // m_j (mu_i + mu_j) r_ij . grad W / (rho_i rho_j (r^2 + 0.01 h^2)) v_ij.
+    const double visc = j.mass * P.nu * (i.rho + j.rho) / (i.rho * j.rho) * F * r2 / (r2 + P.eta2);
+    out.ax += visc * wx;
+    out.ay += visc * wy;
+    out.az += visc * wz;
+
+    if (j_is_fluid) {
+        // XSPH (Monaghan 1989): dx_i/dt = v_i - eps sum 2 m_j/(rho_i + rho_j) v_ij W_ij.
+        const double x = -P.xsph_epsilon * 2.0 * j.mass / (i.rho + j.rho) * P.kernel.W(r);
+        out.ux += x * (i.vx - j.vx);
+        out.uy += x * (i.vy - j.vy);
+        out.uz += x * (i.vz - j.vz);
+        // delta-SPH density diffusion (Molteni & Colagrossi 2009 eq. 8):
+        // delta h c0 sum 2 (rho_j - rho_i) r_ji . grad_i W / (r^2 + 0.01 h^2) m_j / rho_j.
+        if (P.delta > 0)
+            out.drho += P.delta * P.kernel.h() * P.c0 * 2.0 * (i.rho - j.rho) * F * r2 /
+                        (r2 + P.eta2) * j.mass / j.rho;
+    }
+}
+
+// Dynamic boundary particle i (Crespo et al. 2007): continuity only; its
+// position and velocity are prescribed.
+inline double iact_boundary(const HydroParams& P, double r, double dx, double dy, double dz,
+                            const PairView& i, const PairView& j) {
+    return continuity_term(P.kernel.F(r), dx, dy, dz, i, j);
+}
+
+// Tait equation of state (Monaghan 1994 eq. 3.4): p = B ((rho/rho0)^gamma - 1),
+// B = c0^2 rho0 / gamma.
+struct TaitEquationOfState {
+    double rho0 = 1000, c0 = 10, gamma = 7;
+    double B() const { return c0 * c0 * rho0 / gamma; }
+    double pressure(double rho) const {
+        const double x = rho / rho0;
+        double xg;
+        if (gamma == 7.0) {
+            const double x2 = x * x;
+            xg = x2 * x2 * x2 * x;
+        } else {
+            xg = std::pow(x, gamma);
+        }
+        return B() * (xg - 1.0);
+    }
+    // Inverse, for starting from a given pressure (hydrostatic start).
+    double density(double p) const { return rho0 * std::pow(1.0 + p / B(), 1.0 / gamma); }
+};
+
+}  // namespace cmd::sph

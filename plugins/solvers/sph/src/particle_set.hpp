@@ -1,0 +1,46 @@
+#pragma once
+// The solver's particle storage: structure of arrays, the particles this
+// process owns (`n_local`) followed by ghost particles. Ghosts are copies
+// of particles whose kernel support reaches across a periodic side (and, in
+// the multi-rank run of issue 7, across a part boundary): they are read in the
+// pair loops and never integrated. `ghost_source` says which local particle a
+// periodic ghost copies, so fields are refreshed by a gather.
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+namespace cmd::sph {
+
+struct ParticleSet {
+    // Per particle, local then ghost.
+    std::vector<double> x, y, z;
+    std::vector<double> vx, vy, vz;
+    std::vector<double> rho, p, mass;
+    std::vector<std::uint8_t> kind;   // cmd::ParticleKind
+    std::vector<std::int32_t> group;
+    std::vector<std::uint64_t> id;
+    // Index of the Morris no-slip wall of a boundary particle's group, -1: none.
+    std::vector<std::int32_t> wall;
+
+    std::size_t n_local = 0;
+    // Per ghost (index g - n_local): the local particle it copies.
+    std::vector<std::size_t> ghost_source;
+
+    std::size_t size() const { return x.size(); }
+    std::size_t n_ghost() const { return x.size() - n_local; }
+
+    void resize(std::size_t n);
+    // Drop every ghost.
+    void clear_ghosts();
+    // Append a copy of particle i shifted by (sx, sy, sz); returns its index.
+    std::size_t add_ghost(std::size_t i, double sx, double sy, double sz);
+    // Reorder the local particles: new particle k is old particle order[k].
+    // Ghosts must have been cleared.
+    void permute_local(const std::vector<std::size_t>& order);
+    // Keep local particles with keep[i] != 0, in order. Ghosts must have been cleared.
+    void compact_local(const std::vector<std::uint8_t>& keep);
+    // Bytes held per particle by these arrays (for the benchmark).
+    std::size_t bytes_per_particle() const;
+};
+
+}  // namespace cmd::sph

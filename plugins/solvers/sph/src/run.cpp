@@ -1,0 +1,257 @@
+#include "run.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "cmdhub/atomic_output.hpp"
+#include "cmdhub/error.hpp"
+#include "cmdhub/particle_file.hpp"
+
+namespace fs = std::filesystem;
+
+namespace cmd::sph {
+
+namespace {
+
+std::string snapshot_name(std::int64_t k) {
+    char b[32];
+    std::snprintf(b, sizeof b, "snap_%06lld.h5", static_cast<long long>(k));
+    return b;
+}
+
+std::string hms(double s) {
+    char b[32];
+    if (!std::isfinite(s) || s < 0) return "?";
+    if (s < 120) std::snprintf(b, sizeof b, "%.0f s", s);
+    else if (s < 7200) std::snprintf(b, sizeof b, "%.1f min", s / 60);
+    else std::snprintf(b, sizeof b, "%.1f h", s / 3600);
+    return b;
+}
+
+}  // namespace
+
+StartState load_start(const CaseConfig& cfg, const fs::path& model) {
+    StartState s;
+    if (cfg.restart_from.empty()) {
+        ParticleAttributes a;
+        s.particles = read_particle_file(model, &a);
+        s.d0 = a.d0;
+        if (!(s.d0 > 0)) throw InputError(model.string() + ": attribute d0 is missing or not positive");
+        // A snapshot used as a model keeps its fields but starts at t = 0.
+        return s;
+    }
+    const fs::path cp = cfg.restart_from;
+    std::ifstream in(cp);
+    if (!in) throw InputError(cp.string() + ": cannot open the checkpoint (restart.from)");
+    nlohmann::json j;
+    try {
+        in >> j;
+        const fs::path h5 = cp.parent_path() / j.at("particles").get<std::string>();
+        ParticleAttributes a;
+        s.particles = read_particle_file(h5, &a);
+        s.d0 = j.at("d0").get<double>();
+        s.time = j.at("time").get<double>();
+        s.step = j.at("step").get<std::int64_t>();
+        s.domain_min = j.at("domain_min").get<std::vector<double>>();
+        s.domain_max = j.at("domain_max").get<std::vector<double>>();
+        s.removed_fluid = j.at("removed_fluid").get<std::uint64_t>();
+        s.removed_boundary = j.at("removed_boundary").get<std::uint64_t>();
+        s.from_checkpoint = true;
+    } catch (const nlohmann::json::exception& e) {
+        throw InputError(cp.string() + ": not a cmdhub sph checkpoint (" + e.what() + ")");
+    }
+    if (!s.particles.has_solver_fields())
+        throw InputError(cp.string() + ": the checkpoint's particle file has no solver fields");
+    return s;
+}
+
+int run_case(const CaseConfig& cfg, const RunPaths& paths, Report& report, int rank,
+             const StepObserver& observer) {
+    Stopwatch clock;
+    StartState start = load_start(cfg, paths.model);
+    const bool restarted = start.from_checkpoint;
+    nlohmann::json cp_meta;
+    if (restarted) {
+        std::ifstream in(cfg.restart_from);
+        in >> cp_meta;
+    }
+    Simulation sim(cfg, std::move(start));
+
+    const fs::path out = paths.output;
+    const fs::path snap_dir = out / "snapshots";
+    fs::create_directories(snap_dir);
+    const bool talk = rank == 0 && !report.quiet;
+
+    std::vector<SnapshotEntry> series;
+    std::int64_t next_snap = 0, next_cp = 1;
+    if (restarted) {
+        next_snap = cp_meta.value("next_snapshot", std::int64_t{0});
+        next_cp = cp_meta.value("next_checkpoint", std::int64_t{1});
+        // Earlier snapshots are listed again when the run continues in the same folder.
+        std::error_code ec;
+        if (fs::equivalent(fs::path(cfg.restart_from).parent_path(), out, ec))
+            for (const auto& e : cp_meta.value("snapshots", nlohmann::json::array()))
+                series.push_back({e.at("time").get<double>(), e.at("file").get<std::string>(),
+                                  e.at("n").get<std::size_t>()});
+    }
+    std::string last_snapshot = series.empty() ? "" : (out / series.back().h5_name).string();
+    std::int64_t snap_index = static_cast<std::int64_t>(series.size());
+    std::string last_checkpoint;
+
+    auto attrs = [&]() {
+        ParticleAttributes a;
+        a.d0 = sim.d0();
+        a.smoothing_length = sim.h();
+        a.time = sim.time();
+        a.step = sim.step_count();
+        return a;
+    };
+    auto write_snapshot = [&]() {
+        const std::string name = snapshot_name(snap_index++);
+        ParticleData d = sim.particles();
+        write_particle_file(snap_dir / name, d, attrs());
+        series.push_back({sim.time(), "snapshots/" + name, d.size()});
+        write_xdmf_series(out / "snapshots.xmf", series, true);
+        last_snapshot = (snap_dir / name).string();
+    };
+    auto write_checkpoint = [&]() {
+        char b[48];
+        std::snprintf(b, sizeof b, "checkpoint_%09lld.h5", static_cast<long long>(sim.step_count()));
+        write_particle_file(out / b, sim.particles(), attrs());
+        nlohmann::json j;
+        j["format"] = "cmdhub sph checkpoint";
+        j["particles"] = b;
+        j["d0"] = sim.d0();
+        j["time"] = sim.time();
+        j["step"] = sim.step_count();
+        j["domain_min"] = std::vector<double>(sim.domain_min().begin(), sim.domain_min().end());
+        j["domain_max"] = std::vector<double>(sim.domain_max().begin(), sim.domain_max().end());
+        j["removed_fluid"] = sim.removed_fluid();
+        j["removed_boundary"] = sim.removed_boundary();
+        j["next_snapshot"] = next_snap;
+        j["next_checkpoint"] = next_cp;
+        j["snapshots"] = nlohmann::json::array();
+        for (const auto& s : series) j["snapshots"].push_back({{"time", s.time}, {"file", s.h5_name}, {"n", s.n}});
+        {
+            AtomicOutput ao;
+            auto tmp = ao.add(out / "checkpoint.json");
+            std::ofstream f(tmp);
+            f << j.dump(1) << "\n";
+            f.close();
+            if (!f) throw Error((out / "checkpoint.json").string() + ": cannot write");
+            ao.commit();
+        }
+        // The previous checkpoint is no longer referenced.
+        if (!last_checkpoint.empty() && last_checkpoint != b) fs::remove(out / last_checkpoint);
+        last_checkpoint = b;
+    };
+
+    const double dt_est = sim.dt();
+    auto due = [&](double every, std::int64_t k) {
+        return every > 0 && sim.time() >= static_cast<double>(k) * every - 0.5 * dt_est;
+    };
+    if (!restarted) {
+        write_snapshot();
+        if (cfg.output_every > 0) next_snap = 1;
+    }
+    if (talk) {
+        std::ostringstream o;
+        o << "sph: " << sim.fluid_count() << " fluid and " << sim.boundary_count()
+          << " boundary particles, d0 = " << sim.d0() << " m, h = " << sim.h() << " m, c0 = " << sim.c0()
+          << " m/s, dt = " << sim.dt() << " s, t = " << sim.time() << " to " << cfg.end << " s";
+        if (restarted) o << " (restart at step " << sim.step_count() << ")";
+        std::cout << o.str() << std::endl;
+    }
+
+    const std::int64_t first_step = sim.step_count();
+    const double t_first = sim.time();
+    double last_progress = 0;
+    bool snap_at_end = false;
+    std::uint64_t particle_steps = 0;
+    Stopwatch loop_clock;
+    try {
+        while (sim.time() < cfg.end - 0.5 * sim.dt() &&
+               (cfg.max_steps == 0 || sim.step_count() - first_step < cfg.max_steps)) {
+            particle_steps += sim.fluid_count();
+            sim.step();
+            if (observer) observer(sim);
+            snap_at_end = false;
+            if (due(cfg.output_every, next_snap)) {
+                write_snapshot();
+                ++next_snap;
+                snap_at_end = true;
+            }
+            if (due(cfg.checkpoint_every, next_cp)) {
+                ++next_cp;
+                write_checkpoint();
+            }
+            const double wall = loop_clock.seconds();
+            if (talk && wall - last_progress >= cfg.progress_every) {
+                last_progress = wall;
+                const double steps = static_cast<double>(sim.step_count() - first_step);
+                const double rate = steps / wall;
+                const double left = (cfg.end - sim.time()) / sim.dt() / rate;
+                char b[320];
+                std::snprintf(b, sizeof b,
+                              "sph: step %lld  t = %.4g s  dt = %.3g s  max|v| = %.4g m/s  fluid %zu  "
+                              "boundary %zu  removed %llu  %.1f steps/s  left %s",
+                              static_cast<long long>(sim.step_count()), sim.time(), sim.dt(), sim.max_speed(),
+                              sim.fluid_count(), sim.boundary_count(),
+                              static_cast<unsigned long long>(sim.removed_fluid()), rate, hms(left).c_str());
+                std::cout << b << std::endl;
+            }
+        }
+    } catch (const SolverFault& f) {
+        throw Error(std::string(f.what()) + "; last good snapshot: " +
+                    (last_snapshot.empty() ? std::string("none") : last_snapshot));
+    }
+    if (!snap_at_end) write_snapshot();
+    if (cfg.checkpoint_every > 0 && last_checkpoint.empty()) write_checkpoint();
+
+    const double wall = loop_clock.seconds();
+    const std::int64_t steps = sim.step_count() - first_step;
+    const double pps = wall > 0 ? static_cast<double>(particle_steps) / wall : 0;
+    auto& j = report.json["sph"];
+    j["steps"] = steps;
+    j["last_step"] = sim.step_count();
+    j["time_start"] = t_first;
+    j["time_end"] = sim.time();
+    j["dt"] = sim.dt();
+    j["d0"] = sim.d0();
+    j["h"] = sim.h();
+    j["c0"] = sim.c0();
+    j["viscous_lattice_factor"] = sim.viscous_lattice_factor();
+    j["fluid_particles"] = sim.fluid_count();
+    j["boundary_particles"] = sim.boundary_count();
+    j["ghost_particles_peak"] = sim.ghost_count();
+    j["removed_fluid"] = sim.removed_fluid();
+    j["removed_boundary"] = sim.removed_boundary();
+    j["max_speed"] = sim.max_speed();
+    j["wall_seconds"] = clock.seconds();
+    j["steps_per_second"] = wall > 0 ? static_cast<double>(steps) / wall : 0;
+    j["fluid_particle_steps_per_second"] = pps;
+    j["bytes_per_particle"] = sim.bytes_per_particle();
+    j["peak_memory_bytes"] = peak_memory_bytes();
+    j["snapshots"] = series.size();
+    j["series"] = (out / "snapshots.xmf").string();
+    j["last_snapshot"] = last_snapshot;
+    if (!last_checkpoint.empty()) j["checkpoint"] = (out / "checkpoint.json").string();
+    j["restarted"] = restarted;
+
+    std::ostringstream o;
+    o << "sph: " << steps << " steps to t = " << sim.time() << " s in " << hms(wall) << " ("
+      << static_cast<double>(steps) / std::max(wall, 1e-9) << " steps/s, " << pps
+      << " fluid particle-steps/s); " << sim.fluid_count() << " fluid, " << sim.boundary_count()
+      << " boundary, " << sim.removed_fluid() << " fluid removed at open sides";
+    report.say(o.str());
+    report.say("sph: " + std::to_string(series.size()) + " snapshots, series " + (out / "snapshots.xmf").string() +
+               (last_checkpoint.empty() ? std::string() : ", checkpoint " + (out / "checkpoint.json").string()));
+    return 0;
+}
+
+}  // namespace cmd::sph

@@ -1,0 +1,105 @@
+#pragma once
+// The weakly compressible SPH scheme of SPEC 10 on one process: state,
+// the loops that visit particle pairs (physics in hydro_iact.hpp), the
+// Monaghan (1994) predictor-corrector, periodic images, open sides and the
+// fault checks. Output and scheduling live in run.cpp.
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "cmdhub/error.hpp"
+#include "cmdhub/particle_file.hpp"
+
+#include "case_config.hpp"
+#include "cell_list.hpp"
+#include "hydro_iact.hpp"
+#include "particle_set.hpp"
+
+namespace cmd::sph {
+
+// A fault of the run (NaN, a particle leaving a closed domain, dt below the
+// floor): the message names step and particle.
+class SolverFault : public Error {
+public:
+    using Error::Error;
+};
+
+double viscous_lattice_sum(const CubicSplineKernel& k, double d0, double eta2, int dim);
+
+// Where a run starts from: the model, or a checkpoint's state.
+struct StartState {
+    ParticleData particles;
+    double d0 = 0;
+    double time = 0;
+    std::int64_t step = 0;
+    bool from_checkpoint = false;
+    // Checkpoints carry the domain box, and the removal counts so far.
+    std::vector<double> domain_min, domain_max;
+    std::uint64_t removed_fluid = 0, removed_boundary = 0;
+};
+
+class Simulation {
+public:
+    Simulation(const CaseConfig& cfg, StartState start);
+
+    // One predictor-corrector step. Throws SolverFault.
+    void step();
+
+    double time() const { return time_; }
+    std::int64_t step_count() const { return step_; }
+    double dt() const { return dt_; }        // of the last step (the fixed one before the first)
+    double d0() const { return d0_; }
+    double h() const { return hp_.kernel.h(); }
+    double c0() const { return hp_.c0; }
+    // The Morris viscous operator's sum over the d0 lattice for u = z^2/2
+    // (1 for an exact Laplacian); the scheme's viscosity is nu times this.
+    double viscous_lattice_factor() const { return lattice_factor_; }
+    double max_speed() const;                // over fluid particles
+    std::size_t fluid_count() const;
+    std::size_t boundary_count() const { return parts_.n_local - fluid_count(); }
+    std::uint64_t removed_fluid() const { return removed_fluid_; }
+    std::uint64_t removed_boundary() const { return removed_boundary_; }
+    std::size_t ghost_count() const { return ghosts_peak_; }
+    const std::array<double, 3>& domain_min() const { return lo_; }
+    const std::array<double, 3>& domain_max() const { return hi_; }
+    // Bytes per local particle held by the solver (storage, integrator, rates).
+    double bytes_per_particle() const;
+
+    // The local particles as a particle file's data (with solver fields).
+    ParticleData particles() const;
+    const ParticleSet& state() const { return parts_; }
+
+private:
+    void build_neighbours();  // periodic ghosts + cell list
+    void make_periodic_ghosts();
+    void compute_rates();
+    void apply_eos(std::size_t begin, std::size_t end);
+    void choose_dt();
+    void wrap_and_remove();
+    void check_faults() const;
+    void reorder_by_cell();
+    [[noreturn]] void fault(std::size_t i, const std::string& what) const;
+
+    CaseConfig cfg_;
+    HydroParams hp_;
+    TaitEquationOfState eos_;
+    double d0_ = 0, support_ = 0, cell_size_ = 0, lattice_factor_ = 1;
+    double time_ = 0, dt_ = 0, dt_fixed_ = 0;
+    std::int64_t step_ = 0;
+    std::array<double, 3> lo_{}, hi_{}, g_{}, body_{};
+    std::array<bool, 3> periodic_{};
+    std::array<bool, 6> open_{};
+    struct Wall { std::array<double, 3> point, normal; };
+    std::vector<Wall> walls_;
+    std::uint64_t removed_fluid_ = 0, removed_boundary_ = 0;
+    std::size_t ghosts_peak_ = 0;
+
+    ParticleSet parts_;
+    CellList cells_;
+    // Predictor-corrector: the state at t^n, and the rates of the last evaluation.
+    std::vector<double> x0_, y0_, z0_, vx0_, vy0_, vz0_, rho0_;
+    std::vector<double> ax_, ay_, az_, drho_, ux_, uy_, uz_;
+};
+
+}  // namespace cmd::sph

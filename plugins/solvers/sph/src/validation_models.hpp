@@ -1,0 +1,39 @@
+#pragma once
+// Particle models of the validation cases (SPEC 12) and their analytic or
+// published reference values. Used by the tests, the benchmark and
+// tools/sph-validation, so every figure is made from the same geometry.
+#include <cstdint>
+#include <vector>
+
+#include "cmdhub/particle_file.hpp"
+
+namespace cmd::sph {
+
+// Group numbers the models use.
+constexpr std::int32_t kBottomPlate = 1, kTopPlate = 2, kFluidBody = 1, kTankWalls = 0;
+
+// The paper's channel: plates at z = 0 and L (walls midway between the last
+// fluid and first boundary layer), fluid layers at z = (k + 1/2) d0, `layers`
+// boundary layers behind each plate (groups kBottomPlate, kTopPlate),
+// `nx` x `ny` particles in the periodic x-y cross-section.
+ParticleData channel_model(double d0, double L, int nx, int ny, int layers);
+
+// A tank on the d0 lattice: interior [0, nx d0) x [0, ny d0) x [0, ..) with
+// walls and floor `layers` thick up to `nz_wall` cells high, and a block of
+// fluid [0, fx d0) x [0, fy d0) x [0, fz d0) in its corner. With
+// `walls_y` false the y-sides have no walls (a periodic slab); with ny = 0 the
+// model is a 2D one at y = 0.
+struct TankSpec {
+    double d0 = 0.1;
+    int nx = 10, ny = 0, nz_wall = 12;
+    int fx = 10, fy = 0, fz = 10;
+    int layers = 3;
+    bool walls_y = true;
+};
+ParticleData tank_model(const TankSpec& s);
+
+// Morris, Fox & Zhu (1997) start-up series (SPEC 12), plates at z = 0 and L.
+double couette_velocity(double z, double t, double L, double nu, double v0);
+double poiseuille_velocity(double z, double t, double L, double nu, double F);
+
+}  // namespace cmd::sph

@@ -1,0 +1,47 @@
+// The long channel runs (label `long`): t = 10 .. 300 s at d0 = 1 m and 0.5 m.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+
+#include "sph_test_util.hpp"
+
+namespace {
+const std::vector<double> kTimes = {10, 20, 40, 100, 300};
+
+double worst(const std::vector<sphtest::ChannelError>& es, const char* what) {
+    double w = 0;
+    for (const auto& e : es) {
+        std::printf("%s t = %6.1f s: mid sim %.5f exact %.5f error %.3f %%, profile max error %.3f %%\n", what, e.t,
+                    e.mid_sim, e.mid_exact, 100 * e.mid_error, 100 * e.profile_error);
+        w = std::max(w, e.mid_error);
+    }
+    return w;
+}
+}  // namespace
+
+// Validation settings (see test_channel.cpp).
+TEST(ChannelLong, Couette) {
+    const double w1 = worst(sphtest::run_channel(true, 1.0, 0.0125, kTimes, 3, 10.0, true), "Couette d0 = 1  ");
+    const double w2 = worst(sphtest::run_channel(true, 0.5, 0.00625, kTimes, 3, 10.0, true), "Couette d0 = 0.5");
+    EXPECT_LT(w1, 0.01);
+    EXPECT_LT(w2, 0.01);
+}
+
+TEST(ChannelLong, Poiseuille) {
+    const double w1 = worst(sphtest::run_channel(false, 1.0, 0.0125, kTimes, 3, 10.0, true), "Poiseuille d0 = 1  ");
+    const double w2 = worst(sphtest::run_channel(false, 0.5, 0.00625, kTimes, 3, 10.0, true), "Poiseuille d0 = 0.5");
+    EXPECT_LT(w1, 0.01);
+    EXPECT_LT(w2, 0.01);
+    EXPECT_LT(w2, w1) << "the error should fall with d0";
+}
+
+// The paper's scheme as written (Morris cap 1.5, no lattice correction): what
+// limits it is the Morris operator's lattice sum at h = 1.2 d0 (0.973: the
+// discrete viscosity is 2.7 % low), which over time shows as a 2-3 % error.
+// Printed for the README; the bar here is only that it stays under 3 %.
+TEST(ChannelLong, PaperSchemeAsWritten) {
+    const double c = worst(sphtest::run_channel(true, 1.0, 0.0125, kTimes), "Couette paper scheme d0 = 1   ");
+    const double p = worst(sphtest::run_channel(false, 1.0, 0.0125, kTimes), "Poiseuille paper scheme d0 = 1");
+    EXPECT_LT(c, 0.03);
+    EXPECT_LT(p, 0.03);
+}
