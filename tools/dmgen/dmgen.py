@@ -287,17 +287,29 @@ def make_buildings(args, terrain, town, lattice_x, lattice_y):
     def dry(ring):
         return all(terrain.z(x, y) > args.sea_level + 0.5 for (x, y) in ring)
 
+    cell = 50.0
+    buckets = {}  # spatial hash of placed bounding boxes, cell x cell m
+
+    def cells(bb):
+        for cx in range(int(math.floor(bb[0] / cell)), int(math.floor(bb[2] / cell)) + 1):
+            for cy in range(int(math.floor(bb[1] / cell)), int(math.floor(bb[3] / cell)) + 1):
+                yield (cx, cy)
+
     def add(ring, rng, shape):
         bb = ring_bbox(ring)
-        for other in placed:
-            if bbox_overlap(bb, other["bbox"], 2.0):
-                return False
+        grown = (bb[0] - 2, bb[1] - 2, bb[2] + 2, bb[3] + 2)
+        for c in cells(grown):
+            for other in buckets.get(c, ()):
+                if bbox_overlap(bb, other["bbox"], 2.0):
+                    return False
         if not dry(ring):
             return False
         floors = rng.randint(1, 5)
         t = rng.choices(types, weights)[0]
         placed.append({"ring": ring, "bbox": bb, "type": t, "code": BUILDING_CODES[t], "floors": floors,
                        "height": 3.0 * floors, "shape": shape})
+        for c in cells(bb):
+            buckets.setdefault(c, []).append(placed[-1])
         return True
 
     # Buildings straddling each lattice line (sheet edges) inside the town,
@@ -675,13 +687,15 @@ def main(argv=None):
         args.hill = [[1200.0, 800.0, 30.0, 250.0]]
     if args.preset == "full":
         # A steep, hilly full-size sheet: about 80,000 records, as a real 1/2500 sheet (02JF613 has 80,929).
-        args.hill = [[400.0, 400.0, 60.0, 180.0], [1500.0, 900.0, 80.0, 250.0], [900.0, 1200.0, -40.0, 150.0],
-                     [1700.0, 300.0, 50.0, 120.0]]
+        args.hill = [[300.0, 300.0, 160.0, 200.0], [900.0, 250.0, 120.0, 150.0], [1500.0, 400.0, 180.0, 220.0],
+                     [1850.0, 1100.0, 140.0, 180.0], [1200.0, 900.0, 200.0, 250.0], [500.0, 1000.0, 150.0, 170.0],
+                     [200.0, 1350.0, 110.0, 140.0], [1600.0, 1400.0, 130.0, 160.0], [800.0, 1350.0, -60.0, 120.0]]
         args.grid = 2.5
+        args.max_points = 32
         args.slope_east = 0.06
-        args.buildings = 3500
+        args.buildings = 6000
         args.edge_buildings = 10
-        args.spot_heights = 300
+        args.spot_heights = 2000
         args.control_points = 10
         args.roads = 8
     try:
