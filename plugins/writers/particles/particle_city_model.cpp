@@ -81,6 +81,19 @@ void check_values(const std::vector<double>& v, const GridSpec& s, const std::st
                      "); fill the grid or give --particles.extent around the valid part");
 }
 
+// Grows every field of `p` by `n` and returns the first new index; the
+// samplers then fill by index (no per-particle push_back bookkeeping).
+std::size_t grow(ParticleData& p, std::size_t n) {
+    const std::size_t at = p.x.size();
+    p.x.resize(at + n);
+    p.y.resize(at + n);
+    p.z.resize(at + n);
+    p.kind.resize(at + n);
+    p.id.resize(at + n);
+    p.group.resize(at + n);
+    return at;
+}
+
 }  // namespace
 
 std::string Extent::text() const {
@@ -248,7 +261,9 @@ std::vector<std::uint32_t> BoundaryParticleSampler::column_counts(const ModelGri
 
 std::size_t BoundaryParticleSampler::sample(const ModelGrid& g, const std::vector<std::uint32_t>& counts,
                                             ParticleData& out, std::uint64_t& next_id) const {
-    std::size_t added = 0;
+    std::size_t n = 0;
+    for (auto c : counts) n += c;
+    std::size_t q = grow(out, n);
     for (std::size_t j = 0; j < g.spec.ny; ++j) {
         const double y = g.spec.yc(j);
         for (std::size_t i = 0; i < g.spec.nx; ++i) {
@@ -258,19 +273,18 @@ std::size_t BoundaryParticleSampler::sample(const ModelGrid& g, const std::vecto
             // building; those below (closing the wall into the ground) to the ground.
             const double building_floor = g.z[k] - 0.5 * d0_;
             const std::int32_t b = g.h[k] > 0 ? g.building[k] : kGroundGroup;
-            for (std::uint32_t a = 0; a < counts[k]; ++a) {
+            for (std::uint32_t a = 0; a < counts[k]; ++a, ++q) {
                 const double z = Z - a * d0_;
-                out.x.push_back(x);
-                out.y.push_back(y);
-                out.z.push_back(z);
-                out.kind.push_back(kBoundary);
-                out.id.push_back(next_id++);
-                out.group.push_back(z > building_floor ? b : kGroundGroup);
+                out.x[q] = x;
+                out.y[q] = y;
+                out.z[q] = z;
+                out.kind[q] = kBoundary;
+                out.id[q] = next_id++;
+                out.group[q] = z > building_floor ? b : kGroundGroup;
             }
-            added += counts[k];
         }
     }
-    return added;
+    return n;
 }
 
 // ---------------------------------------------------------------------------
@@ -350,25 +364,25 @@ FluidParticleSampler::Columns FluidParticleSampler::columns(const ModelGrid& g,
 
 std::size_t FluidParticleSampler::sample(const ModelGrid& g, const std::vector<FluidRegion>& regions,
                                          const Columns& c, ParticleData& out, std::uint64_t& next_id) const {
-    std::size_t added = 0;
+    std::size_t q = grow(out, c.total);
     for (std::size_t j = 0; j < g.spec.ny; ++j) {
         const double y = g.spec.yc(j);
         for (std::size_t i = 0; i < g.spec.nx; ++i) {
             const std::size_t k = j * g.spec.nx + i;
             if (c.region[k] == 0) continue;
             const double x = g.spec.xc(i), S = regions[c.region[k] - 1].surface(g, k);
-            for (std::uint32_t m = 0; m < c.count[k]; ++m) {
-                out.x.push_back(x);
-                out.y.push_back(y);
-                out.z.push_back(S - m * d0_);
-                out.kind.push_back(kFluid);
-                out.id.push_back(next_id++);
-                out.group.push_back(static_cast<std::int32_t>(c.region[k]));
+            const auto group = static_cast<std::int32_t>(c.region[k]);
+            for (std::uint32_t m = 0; m < c.count[k]; ++m, ++q) {
+                out.x[q] = x;
+                out.y[q] = y;
+                out.z[q] = S - m * d0_;
+                out.kind[q] = kFluid;
+                out.id[q] = next_id++;
+                out.group[q] = group;
             }
-            added += c.count[k];
         }
     }
-    return added;
+    return c.total;
 }
 
 }  // namespace cmd::particles

@@ -78,14 +78,14 @@ int main(int argc, char** argv) try {
         for (std::size_t i = 0; i < s.nx; ++i)
             z.at(i, j) = static_cast<float>(0.01 * s.xc(i) + 0.5 * std::sin(2 * M_PI * s.yc(j) / 150.0));
     // Buildings on a 30 m block pitch from x = 320 m: footprints 12..24 m,
-    // heights 4..24 m; a few blocks left empty as squares.
+    // heights 8..32 m; a few blocks left empty as squares.
     const double pitch = 30, x_city = 320;
     std::size_t n_buildings = 0;
     for (long bj = 0; (bj + 1) * pitch <= a.depth; ++bj)
         for (long bi = 0; x_city + (bi + 1) * pitch <= a.width; ++bi) {
             if (hash01(bi, bj) < 0.08) continue;
             const double w = 12 + 12 * hash01(bi + 101, bj), d = 12 + 12 * hash01(bi, bj + 313);
-            const double H = 4 + 20 * hash01(bi + 7, bj + 11);
+            const double H = 8 + 24 * hash01(bi + 7, bj + 11);
             const double bx = x_city + bi * pitch + 3, by = bj * pitch + 3;
             ++n_buildings;
             // Cells whose centre is in [bx, bx + w) x [by, by + d).

@@ -5,3 +5,27 @@ cmd_add_test(NAME particles_model_test SOURCES test_particle_city_model.cpp LIBR
 cmd_add_test(NAME particles_writer_test SOURCES test_particles_writer.cpp)
 add_dependencies(particles_writer_test cmd_writer_particles)
 target_include_directories(particles_writer_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+
+# ParaView opens the file (issue 5): a model with a count known by hand is
+# written, then pvpython reads its XDMF sidecar and counts the points. No
+# rendering, so no display is needed. tools/setup installs ParaView (Debian
+# paraview + python3-paraview); the test is not skipped when pvpython is
+# missing: it fails and says so, because CI must run it.
+add_executable(pv_sample_model pv_sample_model.cpp)
+target_link_libraries(pv_sample_model PRIVATE cmdhub_core)
+add_dependencies(pv_sample_model cmd_writer_particles)
+find_program(PVPYTHON_EXECUTABLE pvpython)
+set(_pv_file ${CMAKE_CURRENT_BINARY_DIR}/pv_sample.h5)
+add_test(NAME particles_pv_sample_model COMMAND pv_sample_model ${_pv_file})
+set_tests_properties(particles_pv_sample_model PROPERTIES FIXTURES_SETUP particles_pv_sample
+                     ENVIRONMENT "CMDHUB_PLUGIN_PATH=${CMDHUB_PLUGIN_BUILD_DIR}")
+if(PVPYTHON_EXECUTABLE)
+  # 30 x 20 columns x 2 layers = 1200 boundary, 10 x 20 x 5 = 1000 fluid.
+  add_test(NAME particles_pvpython_point_count
+           COMMAND ${PVPYTHON_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/pv_point_count.py ${_pv_file}.xmf 2200 1200 1000)
+else()
+  message(WARNING "pvpython not found: particles_pvpython_point_count will fail; install ParaView (tools/setup --deps)")
+  add_test(NAME particles_pvpython_point_count
+           COMMAND sh -c "echo 'pvpython not found: install Debian paraview python3-paraview (tools/setup --deps)'; exit 1")
+endif()
+set_tests_properties(particles_pvpython_point_count PROPERTIES FIXTURES_REQUIRED particles_pv_sample TIMEOUT 120)

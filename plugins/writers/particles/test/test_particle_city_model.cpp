@@ -37,7 +37,7 @@ TEST(BoundaryParticleSampler, RejectsBadParameters) {
     EXPECT_THROW(FluidParticleSampler(1.0, 0.4), cmd::OptionError);
 }
 
-TEST(Resample, BilinearReproducesALinearField) {
+TEST(ParticlesResample, BilinearReproducesALinearField) {
     // z = 3 + 0.25 x - 0.5 y on 2 m cells; bilinear interpolation is exact for
     // a linear field between cell centres (x in [1, 19], y in [1, 13]).
     cmd::GridLayer z("elevation", pt::spec(10, 7, 2.0));
@@ -57,7 +57,7 @@ TEST(Resample, BilinearReproducesALinearField) {
     EXPECT_EQ(checked, 36u * 24u);  // centres 1.25 .. 18.75 by 12.75
 }
 
-TEST(Resample, NearestTakesTheContainingCell) {
+TEST(ParticlesResample, NearestTakesTheContainingCell) {
     cmd::GridLayer h("building_height", pt::spec(5, 4, 3.0, 10, 20));
     for (std::size_t k = 0; k < h.values.size(); ++k) h.values[k] = static_cast<float>(k);
     const auto t = pt::spec(15, 12, 1.0, 10, 20);
@@ -67,7 +67,7 @@ TEST(Resample, NearestTakesTheContainingCell) {
             EXPECT_EQ(v[j * t.nx + i], static_cast<double>((j / 3) * 5 + i / 3));
 }
 
-TEST(Resample, AlignedGridsAreCopiedExactly) {
+TEST(ParticlesResample, AlignedGridsAreCopiedExactly) {
     std::mt19937 rng(9);
     std::uniform_real_distribution<float> u(0, 50);
     cmd::GridLayer z("elevation", pt::spec(9, 6, 0.7, 3.1, -2.2));
@@ -79,7 +79,7 @@ TEST(Resample, AlignedGridsAreCopiedExactly) {
         for (std::size_t i = 0; i < 5; ++i) EXPECT_EQ(v[j * 5 + i], static_cast<double>(z.at(i + 2, j + 1)));
 }
 
-TEST(Resample, NodataNextToAnExactCopyDoesNotSpread) {
+TEST(ParticlesResample, NodataNextToAnExactCopyDoesNotSpread) {
     cmd::GridLayer z("elevation", pt::spec(4, 4, 1.0), 1.0f);
     z.at(2, 2) = z.nodata;
     // Target cells are input cells (1..2, 1..2): only the nodata cell itself is NaN.
@@ -94,7 +94,7 @@ TEST(Resample, NodataNextToAnExactCopyDoesNotSpread) {
     EXPECT_EQ(resample(z, half, Resampling::Bilinear)[1 * 8 + 1], 1.0);
 }
 
-TEST(ModelGrid, OnLatticeInputIsNotResampled) {
+TEST(ParticlesModelGrid, OnLatticeInputIsNotResampled) {
     cmd::GridLayer z("elevation", pt::spec(6, 5, 1.0), 2.0f), h("building_height", z.spec, 0.0f);
     auto g = make_model_grid(pt::city(z, h), 1.0, std::nullopt);
     EXPECT_FALSE(g.resampled);
@@ -105,7 +105,7 @@ TEST(ModelGrid, OnLatticeInputIsNotResampled) {
     EXPECT_EQ(g2.spec.ny, 10u);
 }
 
-TEST(FluidRegion, ParsesBoxAndRejectsNonsense) {
+TEST(ParticlesFluidRegion, ParsesBoxAndRejectsNonsense) {
     auto r = FluidRegion::parse("1, 2, 30, 40, 5.5", FluidRegion::Form::Surface, "particles.fluid-box");
     EXPECT_EQ(r.box.xmin, 1);
     EXPECT_EQ(r.box.ymax, 40);
