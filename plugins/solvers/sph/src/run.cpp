@@ -211,7 +211,8 @@ int run_case(const CaseConfig& cfg, const RunPaths& paths, Report& report, int r
                     (last_snapshot.empty() ? std::string("none") : last_snapshot));
     }
     if (!snap_at_end) write_snapshot();
-    if (cfg.checkpoint_every > 0 && last_checkpoint.empty()) write_checkpoint();
+    // The final checkpoint lists every snapshot, so a continued run extends the series.
+    if (cfg.checkpoint_every > 0) write_checkpoint();
 
     const double wall = loop_clock.seconds();
     const std::int64_t steps = sim.step_count() - first_step;

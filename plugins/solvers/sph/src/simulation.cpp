@@ -101,8 +101,9 @@ Simulation::Simulation(const CaseConfig& cfg, StartState start) : cfg_(cfg) {
         lo_[a] = bmin[a] - margin;
         hi_[a] = bmax[a] + margin;
         if (dim == 2 && a == 1) {
-            lo_[a] = -std::numeric_limits<double>::infinity();
-            hi_[a] = std::numeric_limits<double>::infinity();
+            // No bounds across a 2D model's plane (finite, so that checkpoints' JSON holds them).
+            lo_[a] = -std::numeric_limits<double>::max();
+            hi_[a] = std::numeric_limits<double>::max();
         }
     }
     if (start.from_checkpoint && start.domain_min.size() == 3 && start.domain_max.size() == 3) {

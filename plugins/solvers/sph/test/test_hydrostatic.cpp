@@ -1,0 +1,79 @@
+// A tank of water at rest stays at rest, with hydrostatic pressure
+// p = rho0 g depth (SPEC 12: within 2 % below the top layers).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <map>
+
+#include "sph_test_util.hpp"
+
+namespace {
+
+struct TankResult {
+    double max_speed_ratio;   // max |v| over the run / sqrt(g H)
+    double worst_pressure;    // max over layers below the top 3 of |<p> - rho0 g depth| / (rho0 g depth)
+};
+
+TankResult run_tank(int dims, double d0, int n, double t_end, const std::string& extra_key = "",
+                    const std::string& extra_value = "") {
+    const double g = 9.81, H = n * d0, rho0 = 1000;
+    cmd::sph::TankSpec s;
+    s.d0 = d0;
+    s.nx = s.fx = n;
+    s.fz = n;
+    s.nz_wall = n + 2;
+    s.ny = s.fy = dims == 2 ? 0 : 3;
+    s.walls_y = false;
+    std::vector<std::pair<std::string, std::string>> kv = {
+        {"fluid.rho0", "1000"}, {"fluid.nu", "1e-6"}, {"fluid.max_speed", std::to_string(std::sqrt(2 * g * H))},
+        {"time.end", std::to_string(t_end)}, {"forces.gravity", "0 0 -9.81"},
+        {"sph.dimensions", std::to_string(dims)}};
+    if (dims == 3) kv.push_back({"domain.periodic", "y"});
+    if (!extra_key.empty()) kv.push_back({extra_key, extra_value});
+    auto cfg = sphtest::make_config(kv);
+    cmd::sph::StartState st;
+    st.particles = cmd::sph::tank_model(s);
+    st.d0 = d0;
+    cmd::sph::Simulation sim(cfg, std::move(st));
+    std::map<long, std::pair<double, int>> layer;  // by initial layer (id order is lattice order; use z)
+    double vmax = 0;
+    while (sim.time() < t_end - 0.5 * sim.dt()) {
+        sim.step();
+        vmax = std::max(vmax, sim.max_speed());
+        if (sim.time() < 0.5 * t_end) continue;
+        const auto& P = sim.state();
+        for (std::size_t i = 0; i < P.n_local; ++i) {
+            if (P.kind[i] != cmd::kFluid) continue;
+            const long k = std::lround(P.z[i] / d0 - 0.5);
+            auto& a = layer[k];
+            a.first += P.p[i];
+            a.second += 1;
+        }
+    }
+    TankResult r{vmax / std::sqrt(g * H), 0};
+    for (const auto& [k, a] : layer) {
+        if (k > n - 4 || k < 0) continue;  // the top three layers feel the free surface
+        const double depth = H - (k + 0.5) * d0;
+        const double p = a.first / a.second, pe = rho0 * g * depth;
+        std::printf("layer %2ld depth %.3f m: <p> = %9.2f Pa, rho0 g depth = %9.2f Pa, error %+.2f %%\n", k, depth, p,
+                    pe, 100 * (p - pe) / pe);
+        r.worst_pressure = std::max(r.worst_pressure, std::abs(p - pe) / pe);
+    }
+    std::printf("max |v| / sqrt(g H) = %.4f\n", r.max_speed_ratio);
+    return r;
+}
+
+}  // namespace
+
+TEST(Hydrostatic, TankAtRest3DSlab) {
+    auto r = run_tank(3, 0.05, 20, 1.0);
+    EXPECT_LT(r.worst_pressure, 0.02);
+    EXPECT_LT(r.max_speed_ratio, 0.02);
+}
+
+TEST(Hydrostatic, TankAtRest2D) {
+    auto r = run_tank(2, 0.025, 40, 1.0);
+    EXPECT_LT(r.worst_pressure, 0.02);
+    EXPECT_LT(r.max_speed_ratio, 0.02);
+}
