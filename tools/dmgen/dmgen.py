@@ -619,7 +619,7 @@ def generate(args):
                         if tb_["id"] == t["id"]:
                             tb_["elements"].append({"record": rec_in_file, "type": et})
     # (b): corners in metres, counts, unit; DM-FORMAT 1.3.
-    w.add(i_(south, 7) + i_(west, 7) + i_(north, 7) + i_(east, 7) + i_(n_elements, 9) + i_(len(body.records) + 6, 7)
+    w.add(i_(south, 7) + i_(west, 7) + i_(north, 7) + i_(east, 7) + i_(n_elements, 9) + i_(len(body.records), 7)
           + i_(unit_code, 3) + i_(north, 7) + i_(west, 7) + i_(south, 7) + i_(east, 7))
     w.add("")  # (c): neighbours left blank
     # One (d)(e)(f) group (修正回数 0): (d)[9] = 1 (f) record; (e) fractions 0.

@@ -281,6 +281,7 @@ private:
             if (j > r_.size()) r_.fail(e, "the file ends inside the sheet header group ((f) records)");
         }
         f_.sheets.push_back(std::move(s));
+        layer_ = 0;
         return j;
     }
 
@@ -372,7 +373,9 @@ private:
                     expect_records((el.data_count + per - 1) / per, three_d ? "3D records" : "2D records");
                     coordinates(i, el, el.data_count, three_d);
                 } else {
-                    expect_records(0, "a point with inline coordinates needs no records; it would");
+                    if (el.record_count != 0)
+                        r_.fail(i, tag + ": a point with inline coordinates (data count 0) has no data records, "
+                                       "but the record count is " + std::to_string(el.record_count));
                     if (!el.anchor_x || !el.anchor_y) r_.fail(i, tag + ": point coordinates (bytes 35-48) are blank");
                     RawPoint p{*el.anchor_x, *el.anchor_y, std::nullopt};
                     if (el.data_kind == 3 || el.data_kind == 6) p.z = el.attr_value;

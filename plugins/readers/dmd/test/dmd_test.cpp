@@ -13,6 +13,7 @@
 #include <set>
 #include <sstream>
 
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <nlohmann/json.hpp>
@@ -364,6 +365,22 @@ TEST(DmdTolerance, BomLfOnlyAndEofMarkParseAlike) {
     EXPECT_TRUE(cmd::dm::parse(orig + "\x1A", "v").had_eof_mark);
 }
 
+TEST(DmdTolerance, GridHeadersAndAttributeElementsSkippedByCount) {
+    auto recs = records_of(slurp(data_dir() / "02JF711_head.dm.part"));
+    const auto ref = cmd::dm::parse(join_records(recs), "ref");
+    // Before H 2100 (record 26): a G header announcing 2 records, then an E8
+    // with 1 attribute record; the junk inside them must not be parsed.
+    std::vector<std::string> extra = {rec("G 7511" + std::string(25, ' ') + "   2"), rec("E1 not a record"),
+                                      rec("M also not a record"),
+                                      rec("E88101 0   0   1 2 00350 00   0   1"), rec("H junk")};
+    recs.insert(recs.begin() + 25, extra.begin(), extra.end());
+    const auto f = cmd::dm::parse(join_records(recs), "with_g.dm");
+    ASSERT_EQ(f.sheets.size(), 1u);
+    EXPECT_EQ(f.sheets[0].elements.size(), ref.sheets[0].elements.size() + 1);  // + the E8
+    EXPECT_EQ(f.sheets[0].skipped_records, 3 + 1);
+    EXPECT_EQ(f.sheets[0].elements.back().points.size(), ref.sheets[0].elements.back().points.size());
+}
+
 // ---------------------------------------------------------------------------
 // Malformed input: one line naming file and record number, no crash.
 
@@ -630,6 +647,26 @@ TEST(DmdGenerated, TwoSheetsJoinAcrossTheSharedEdge) {
     EXPECT_GT(st.contour_fragments_joined, 0);
 }
 
+// dmgen places a sheet by its id like the real data (DM-FORMAT 1.1):
+// 02JF613 is X 9000-10500, Y 44000-46000; 02JF711 is X 7500-9000.
+TEST(DmdGenerated, SheetIdsGiveTheDocumentedCorners) {
+    for (auto [id, sw_x] : {std::pair<const char*, int>{"02JF613", 9000}, {"02JF711", 7500}}) {
+        const fs::path p = scratch() / (std::string(id) + ".dm");
+        dmgen(std::string("--sheet ") + id + " --buildings 3 --spot-heights 2 --grid 10", p);
+        const auto f = cmd::dm::parse_file(p.string());
+        const auto& h = f.sheets.at(0).header;
+        EXPECT_EQ(h.sheet_id, id);
+        EXPECT_EQ(h.sw_x, sw_x);
+        EXPECT_EQ(h.ne_x, sw_x + 1500);
+        EXPECT_EQ(h.sw_y, 44000);
+        EXPECT_EQ(h.ne_y, 46000);
+        EXPECT_EQ(h.name, "合成図郭");
+        // (b)[37,44) counts the records after the header group.
+        EXPECT_EQ(h.record_count, f.records - 6);
+        EXPECT_EQ(read({p.string()}).meta.crs_epsg, 6670);
+    }
+}
+
 TEST(DmdGenerated, SheetsOfDifferentZonesRefused) {
     const fs::path a = scratch() / "z9.dm", b = scratch() / "z10.dm";
     dmgen("--sheet 09LD013 --buildings 2 --spot-heights 1", a);
@@ -676,4 +713,105 @@ TEST(DmdPlugin, LoadsAndReportsThroughTheRegistry) {
     r2->declare_options(bad);
     bad.set("datum", "WGS84");
     EXPECT_THROW(r2->read({data_dir() / "02JF711_head.dm.part"}, ctx), cmd::Error);
+}
+
+// ---------------------------------------------------------------------------
+// End to end: cmdconvert --from dmd, checked with GDAL's ogrinfo.
+
+namespace {
+
+struct Run {
+    int code;
+    std::string out, err;
+};
+
+Run sh(const std::string& cmdline) {
+    const std::string o = (scratch() / "stdout.txt").string(), e = (scratch() / "stderr.txt").string();
+    const int st = std::system((cmdline + " >" + o + " 2>" + e).c_str());
+    Run r{WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st), slurp(o), slurp(e)};
+    fs::remove(o);
+    fs::remove(e);
+    return r;
+}
+
+std::string cmdconvert() {
+    const char* b = std::getenv("CMDHUB_BINARY_DIR");
+    return b ? std::string(b) + "/bin/cmdconvert" : std::string();
+}
+
+}  // namespace
+
+TEST(DmdCli, ToGeojsonReadByOgrinfoWithTheCrs) {
+    if (cmdconvert().empty() || !fs::exists(cmdconvert())) GTEST_SKIP() << "cmdconvert not built";
+    const fs::path out = scratch() / "gj711";
+    const fs::path report = scratch() / "gj711.json";
+    auto r = sh(cmdconvert() + " --from dmd --to geojson --input " +
+                (data_dir() / "02JF711_records1-6878.dm.part").string() + " --output " + out.string() +
+                " --report " + report.string());
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_NE(r.out.find("dmd: buildings 19"), std::string::npos) << r.out;
+    auto b = sh("ogrinfo -ro -so -al " + (out / "buildings.geojson").string());
+    ASSERT_EQ(b.code, 0) << b.err;
+    EXPECT_NE(b.out.find("Feature Count: 19"), std::string::npos) << b.out;
+    EXPECT_NE(b.out.find("Polygon"), std::string::npos) << b.out;
+    EXPECT_NE(b.out.find("JGD2011 / Japan Plane Rectangular CS II"), std::string::npos) << b.out;
+    EXPECT_NE(b.out.find("building_id: Integer"), std::string::npos) << b.out;
+    auto c = sh("ogrinfo -ro -so -al " + (out / "contours.geojson").string());
+    EXPECT_NE(c.out.find("Feature Count: 337"), std::string::npos) << c.out;
+    EXPECT_NE(c.out.find("z: Real"), std::string::npos) << c.out;
+    // Extent: x = east 44000-46000, y = north 7500-9000 (the sheet, DM-FORMAT 1.1).
+    auto e = sh("ogrinfo -ro -so -al " + (out / "code_1103.geojson").string());
+    EXPECT_NE(e.out.find("Feature Count: 1"), std::string::npos) << e.out;
+    EXPECT_NE(e.out.find("Extent: (44000.000000, "), std::string::npos) << e.out;
+    std::ifstream rin(report);
+    const auto j = nlohmann::json::parse(rin);
+    EXPECT_EQ(j["dmd"]["crs_epsg"].get<int>(), 6670);
+
+    // JGD2000, and a bare flag for ignore-contour-z.
+    const fs::path out2 = scratch() / "gj711_2000";
+    r = sh(cmdconvert() + " --from dmd --to geojson --input " +
+           (data_dir() / "02JF711_records1-6878.dm.part").string() + " --output " + out2.string() +
+           " --dmd.datum JGD2000 --dmd.ignore-contour-z");
+    ASSERT_EQ(r.code, 0) << r.err;
+    auto c2 = sh("ogrinfo -ro -so -al " + (out2 / "contours.geojson").string());
+    EXPECT_NE(c2.out.find("JGD2000 / Japan Plane Rectangular CS II"), std::string::npos) << c2.out;
+    auto z = sh("ogrinfo -ro -q -dialect SQLite -sql \"SELECT COUNT(*) AS n FROM contours WHERE z IS NOT NULL\" " +
+                (out2 / "contours.geojson").string());
+    EXPECT_NE(z.out.find("n (Integer) = 0"), std::string::npos) << z.out << z.err;
+}
+
+TEST(DmdCli, FolderOfSheetsToCmdFile) {
+    if (cmdconvert().empty() || !fs::exists(cmdconvert())) GTEST_SKIP() << "cmdconvert not built";
+    const fs::path dir = scratch() / "town";
+    fs::create_directories(dir);
+    const std::string town = "--town -36000 -33000 -32000 -31500 --seed 11 --buildings 10 --spot-heights 3";
+    const auto ta = dmgen("--sheet 09LD013 " + town, dir / "09LD013.dm");
+    const auto tb = dmgen("--sheet 09LD014 " + town, dir / "09LD014.dm");
+    fs::remove(dir / "09LD013.dm.json");
+    fs::remove(dir / "09LD014.dm.json");
+    const fs::path out = scratch() / "town.h5";
+    auto r = sh(cmdconvert() + " --from dmd --to cmd --input " + dir.string() + " --output " + out.string());
+    ASSERT_EQ(r.code, 0) << r.err;
+    auto o = sh("h5ls -r " + out.string());
+    EXPECT_NE(o.out.find("buildings"), std::string::npos) << o.out << o.err;
+    EXPECT_NE(r.out.find("sheets 09LD013,09LD014"), std::string::npos) << r.out;
+    std::set<int> ids;
+    for (const auto* t : {&ta, &tb})
+        for (const auto& x : (*t)["buildings"]) ids.insert(x["id"].get<int>());
+    EXPECT_NE(r.out.find("dmd: buildings " + std::to_string(ids.size()) + " "), std::string::npos) << r.out;
+}
+
+TEST(DmdCli, BadSheetGivesOneLineAndNoOutput) {
+    if (cmdconvert().empty() || !fs::exists(cmdconvert())) GTEST_SKIP() << "cmdconvert not built";
+    auto recs = records_of(slurp(data_dir() / "02JF711_head.dm.part"));
+    recs[11].replace(14, 7, "9999999");
+    const fs::path bad = scratch() / "bad_outside.dm";
+    std::ofstream(bad, std::ios::binary) << join_records(recs);
+    const fs::path out = scratch() / "bad_out";
+    auto r = sh(cmdconvert() + " --from dmd --to geojson --input " + bad.string() + " --output " + out.string());
+    EXPECT_NE(r.code, 0);
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_NE(r.err.find("bad_outside.dm: record 12: "), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("lies outside the sheet"), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(out));
 }
