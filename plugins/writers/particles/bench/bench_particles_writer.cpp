@@ -6,7 +6,9 @@
 // run as cmdconvert runs it; the program prints the counts, the time of the
 // write and the peak resident memory of the whole process.
 //
-//   bench_particles_writer [--width 800] [--depth 600] [--d0 1] [--output FILE] [--keep]
+//   bench_particles_writer [--width 800] [--depth 600] [--d0 1] [--water 300] [--output FILE] [--keep]
+//
+// --water: width of the water mass along x (the city starts 20 m further).
 //
 // Also makes the city shown in the README's screenshot (tools/pvbatch).
 #include <cmath>
@@ -36,7 +38,7 @@ double hash01(long a, long b) {
 }
 
 struct Args {
-    double width = 800, depth = 600, d0 = 1;
+    double width = 800, depth = 600, d0 = 1, water = 300;
     std::string output;
     bool keep = false;
 };
@@ -52,9 +54,10 @@ Args parse(int argc, char** argv) {
         if (k == "--width") a.width = std::stod(value());
         else if (k == "--depth") a.depth = std::stod(value());
         else if (k == "--d0") a.d0 = std::stod(value());
+        else if (k == "--water") a.water = std::stod(value());
         else if (k == "--output") a.output = value();
         else if (k == "--keep") a.keep = true;
-        else throw cmd::OptionError("unknown argument " + k + " (--width, --depth, --d0, --output, --keep)");
+        else throw cmd::OptionError("unknown argument " + k + " (--width, --depth, --d0, --water, --output, --keep)");
     }
     return a;
 }
@@ -77,9 +80,9 @@ int main(int argc, char** argv) try {
     for (std::size_t j = 0; j < s.ny; ++j)
         for (std::size_t i = 0; i < s.nx; ++i)
             z.at(i, j) = static_cast<float>(0.01 * s.xc(i) + 0.5 * std::sin(2 * M_PI * s.yc(j) / 150.0));
-    // Buildings on a 30 m block pitch from x = 320 m: footprints 12..24 m,
+    // Buildings on a 30 m block pitch from x = water + 20 m: footprints 12..24 m,
     // heights 8..32 m; a few blocks left empty as squares.
-    const double pitch = 30, x_city = 320;
+    const double pitch = 30, x_city = a.water + 20;
     std::size_t n_buildings = 0;
     for (long bj = 0; (bj + 1) * pitch <= a.depth; ++bj)
         for (long bi = 0; x_city + (bi + 1) * pitch <= a.width; ++bi) {
@@ -107,7 +110,7 @@ int main(int argc, char** argv) try {
     cmd::OptionSet opts("particles");
     writer->declare_options(opts);
     char box[128];
-    std::snprintf(box, sizeof box, "0,0,%g,%g,8", std::min(300.0, a.width), a.depth);
+    std::snprintf(box, sizeof box, "0,0,%g,%g,8", std::min(a.water, a.width), a.depth);
     opts.set("d0", std::to_string(a.d0));
     opts.set("n0", "2");
     opts.set("fluid-box", box);

@@ -1,13 +1,15 @@
 """Opens a particle file's XDMF sidecar with ParaView (pvpython) and checks
-what ParaView sees: the point count, the kind/id/group arrays, and how many
-points are boundary (kind 1) and fluid (kind 0).
+what ParaView sees: the point count (with the reader ParaView picks for the
+file and with the XDMF (2) reader), the kind/id/group arrays, and how many
+points are boundary (kind 1) and fluid (kind 0). The XDMF (2) reader must
+also make one vertex cell per particle, or nothing would be drawn.
 
     pvpython pv_point_count.py FILE.h5.xmf TOTAL BOUNDARY FLUID
 """
 import sys
 
 from paraview import servermanager
-from paraview.simple import OpenDataFile, UpdatePipeline
+from paraview.simple import OpenDataFile, UpdatePipeline, XDMFReader
 from vtkmodules.util.numpy_support import vtk_to_numpy
 
 
@@ -28,6 +30,12 @@ def main():
     print("pv_point_count: %s: %d points (reader %s)" % (path, n, reader.GetXMLName()))
     if n != total:
         fail("ParaView reads %d points, expected %d" % (n, total))
+    xdmf2 = XDMFReader(FileNames=[path])
+    UpdatePipeline(proxy=xdmf2)
+    info2 = xdmf2.GetDataInformation()
+    if info2.GetNumberOfPoints() != total or info2.GetNumberOfCells() != total:
+        fail("XDMFReader: %d points, %d cells; expected %d of each"
+             % (info2.GetNumberOfPoints(), info2.GetNumberOfCells(), total))
     data = servermanager.Fetch(reader)
     # XDMF readers may hand back a composite data set; take its one block.
     if data.IsA("vtkCompositeDataSet"):
