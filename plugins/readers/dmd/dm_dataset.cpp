@@ -414,6 +414,10 @@ Dataset to_dataset(const std::vector<File>& files, const MapOptions& opt, MapSta
                     if (el.attr_value && *el.attr_value != 0) z = static_cast<double>(*el.attr_value) * fr.unit;
                     if (el.attr_value && *el.attr_value == 0) ++st.contours_zero_attr;
                     const bool vertex_z = !nodes.empty() && nodes.front().has_z();
+                    // 3D records with one z along the whole line: that is the contour's z.
+                    if (!z && vertex_z &&
+                        std::all_of(nodes.begin(), nodes.end(), [&](const Node& n) { return n.z == nodes.front().z; }))
+                        z = nodes.front().z;
                     if (opt.ignore_contour_z) {
                         z.reset();
                         for (Node& n : nodes) n.z = std::numeric_limits<double>::quiet_NaN();

@@ -498,6 +498,40 @@ TEST(DmdGeometry, CirclesAndArcsKeptAndDensified) {
     }
 }
 
+TEST(DmdGeometry, ThreeDimensionalRecordsAndMultiRecordAnnotations) {
+    auto head = records_of(slurp(data_dir() / "02JF613_head.dm.part"));
+    head.resize(9);
+    head.push_back(rec("H 7100 0   0   0 1    2"));
+    // A 3D main contour (実データ区分 3): 5 points, 4 per 21-byte slot record, z = 612.5 m.
+    head.push_back(rec("E27102 0   0   1 2 03350 00   5   2      0      0"));
+    head.push_back(rec(" 100000 200000 612500 110000 210000 612500 120000 220000 612500 130000 230000 612500"));
+    head.push_back(rec(" 140000 240000 612500"));
+    // An annotation of 40 full-width characters (注記区分 1): 80 bytes over 2 records.
+    std::string text;
+    for (int k = 0; k < 40; ++k) text += "\x82\xA0";  // あ in Shift_JIS
+    head.push_back(rec("E77101 0   0   2 2 04351 00  40   2 500000 600000"));
+    head.push_back(rec("0      0   20    0 4" + text.substr(0, 64)));
+    head.push_back(rec("0      0   20    0 4" + text.substr(64)));
+    const fs::path p = scratch() / "threed.dm";
+    std::ofstream(p, std::ios::binary) << join_records(head);
+    Dataset ds = read({p.string()});
+    const auto& c = layer(ds, "contours");
+    ASSERT_EQ(c.features.size(), 1u);
+    const auto& r = c.features[0].parts[0];
+    ASSERT_EQ(r.size(), 5u);
+    EXPECT_NEAR(r[4].x, 44240.0, 1e-9);
+    EXPECT_NEAR(r[4].y, 9140.0, 1e-9);
+    for (const auto& n : r) EXPECT_DOUBLE_EQ(n.z, 612.5);
+    EXPECT_DOUBLE_EQ(*c.features[0].get_real("z"), 612.5);
+    EXPECT_FALSE(c.features[0].get_int("attr_value").has_value());  // blank 属性数値
+    const auto& a = layer(ds, "annotations");
+    ASSERT_EQ(a.features.size(), 1u);
+    std::string want;
+    for (int k = 0; k < 40; ++k) want += "あ";
+    EXPECT_EQ(a.features[0].get_text("text"), want);
+    EXPECT_EQ(a.features[0].get_int("char_size"), 20);
+}
+
 // ---------------------------------------------------------------------------
 // Generated sheets against dmgen's ground truth.
 
