@@ -4,14 +4,19 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <limits>
 
 #include <Eigen/Sparse>
+#include <Eigen/Dense>
+#include <Eigen/IterativeLinearSolvers>
 #include <Eigen/SparseCholesky>
 #include <boost/geometry.hpp>
 #include <boost/geometry/index/rtree.hpp>
 
 #include "cmdhub/error.hpp"
+#include "cmdhub/report.hpp"
 
 namespace cmd::terrain {
 
@@ -161,24 +166,31 @@ struct SplineEnergy {
     double gradient = 0;      // weight of sum(z_x^2 + z_y^2)
     double edge_tension = -1; // >= 0: Smith & Wessel edge condition (1-T) z_nn + T z_n = 0 on the edges
     double edge_weight = 1;
-    double sample_weight = 100;
+    double sample_weight = 10;
 };
 
-GridLayer solve_spline(const Samples& s, const GridSpec& spec, const SplineEnergy& e, const char* who) {
-    if (s.size() < 3)
-        throw InputError(std::string("grid: ") + who + " needs at least 3 samples with z (got " +
-                         std::to_string(s.size()) + ")");
-    if (spec.nx < 3 || spec.ny < 3)
-        throw InputError(std::string("grid: ") + who + " needs a grid of at least 3 x 3 cells");
+struct System {
+    Eigen::SparseMatrix<double> A;
+    Eigen::VectorXd rhs;
+    std::size_t used = 0;  // samples on the grid
+};
+
+System build_system(const Samples& s, const GridSpec& spec, const SplineEnergy& e) {
     const std::size_t nx = spec.nx, ny = spec.ny, n = nx * ny;
     auto id = [&](std::size_t i, std::size_t j) { return static_cast<int>(j * nx + i); };
-    std::vector<Eigen::Triplet<double>> trip;
-    trip.reserve(n * 48 + s.size() * 16);
+    // Every term couples nodes at most 2 apart in i and j: accumulate the
+    // normal matrix in a 5 x 5 stencil per node, then write it out in
+    // compressed form directly (no triplet sort).
+    std::vector<double> st(n * 25, 0.0);
+    auto slot = [&](int a, int c) {
+        const int di = (c % int(nx)) - (a % int(nx)), dj = (c / int(nx)) - (a / int(nx));
+        return std::size_t(a) * 25 + std::size_t((dj + 2) * 5 + (di + 2));
+    };
     Eigen::VectorXd rhs = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(n));
     // Adds weight * (sum c_k z_k - b)^2 to the energy: its share of the normal equations.
     auto row = [&](std::initializer_list<std::pair<int, double>> r, double weight, double b = 0) {
         for (auto& [a, ca] : r) {
-            for (auto& [c, cc] : r) trip.emplace_back(a, c, weight * ca * cc);
+            for (auto& [c, cc] : r) st[slot(a, c)] += weight * ca * cc;
             if (b != 0) rhs[a] += weight * ca * b;
         }
     };
@@ -231,20 +243,117 @@ GridLayer solve_spline(const Samples& s, const GridSpec& spec, const SplineEnerg
             w2, s.z[k]);
         ++used;
     }
-    if (used < 3) throw InputError(std::string("grid: ") + who + ": fewer than 3 samples lie on the grid");
-    Eigen::SparseMatrix<double> A(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(n));
-    A.setFromTriplets(trip.begin(), trip.end());
-    trip.clear();
-    trip.shrink_to_fit();
-    Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver;
-    solver.compute(A);
-    if (solver.info() != Eigen::Success)
-        throw InputError(std::string("grid: ") + who + ": the system is singular (samples on one line?)");
-    Eigen::VectorXd z = solver.solve(rhs);
-    if (solver.info() != Eigen::Success || !z.allFinite())
-        throw InputError(std::string("grid: ") + who + ": the solver failed (samples on one line?)");
+    System sys;
+    sys.used = used;
+    auto& A = sys.A;
+    A.resize(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(n));
+    std::size_t nnz = 0;
+    for (double v : st) nnz += v != 0;
+    A.reserve(static_cast<Eigen::Index>(nnz));
+    for (std::size_t a = 0; a < n; ++a) {  // column a: the couplings of node a (symmetric)
+        A.startVec(static_cast<Eigen::Index>(a));
+        const int ia = int(a % nx), ja = int(a / nx);
+        for (int k = 0; k < 25; ++k) {  // slots run in increasing node index
+            const double v = st[a * 25 + std::size_t(k)];
+            if (v == 0) continue;
+            const int c = (ja + k / 5 - 2) * int(nx) + ia + k % 5 - 2;
+            A.insertBack(c, static_cast<Eigen::Index>(a)) = v;
+        }
+    }
+    A.finalize();
+    sys.rhs = std::move(rhs);
+    return sys;
+}
+
+// Below this many nodes the sparse Cholesky factorisation is fast; above it we
+// go coarse to fine as GMT's surface does (Smith & Wessel 1990, sec. 4): solve
+// on a grid of twice the spacing, interpolate, and finish with conjugate
+// gradients, which then only has the short wavelengths left to remove.
+constexpr std::size_t kDirectLimit = 12000;
+
+Eigen::VectorXd solve_level(const Samples& s, const GridSpec& spec, const SplineEnergy& e, const char* who) {
+    const bool debug = std::getenv("CMDHUB_TERRAIN_DEBUG") != nullptr;
+    Stopwatch clock;
+    System sys = build_system(s, spec, e);
+    if (debug) std::fprintf(stderr, "level %zux%zu: system %.3f s\n", spec.nx, spec.ny, clock.seconds());
+    if (sys.used < 3) throw InputError(std::string("grid: ") + who + ": fewer than 3 samples lie on the grid");
+    const std::size_t nx = spec.nx, ny = spec.ny;
+    if (nx * ny <= kDirectLimit || nx < 12 || ny < 12) {
+        Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver;
+        solver.compute(sys.A);
+        if (solver.info() != Eigen::Success)
+            throw InputError(std::string("grid: ") + who + ": the system is singular (samples on one line?)");
+        Eigen::VectorXd z = solver.solve(sys.rhs);
+        if (solver.info() != Eigen::Success || !z.allFinite())
+            throw InputError(std::string("grid: ") + who + ": the solver failed (samples on one line?)");
+        return z;
+    }
+    GridSpec coarse = spec;
+    coarse.dx = 2 * spec.dx;
+    coarse.dy = 2 * spec.dy;
+    coarse.nx = (nx + 1) / 2;
+    coarse.ny = (ny + 1) / 2;
+    const Eigen::VectorXd zc = solve_level(s, coarse, e, who);
+    Eigen::VectorXd guess(static_cast<Eigen::Index>(nx * ny));
+    for (std::size_t j = 0; j < ny; ++j)
+        for (std::size_t i = 0; i < nx; ++i) {
+            const double fx = (spec.xc(i) - coarse.x0) / coarse.dx - 0.5, fy = (spec.yc(j) - coarse.y0) / coarse.dy - 0.5;
+            const auto i0 = static_cast<std::size_t>(std::clamp(std::floor(fx), 0.0, double(coarse.nx - 2)));
+            const auto j0 = static_cast<std::size_t>(std::clamp(std::floor(fy), 0.0, double(coarse.ny - 2)));
+            const double tx = fx - double(i0), ty = fy - double(j0);
+            auto c = [&](std::size_t a, std::size_t b) { return zc[static_cast<Eigen::Index>(b * coarse.nx + a)]; };
+            guess[static_cast<Eigen::Index>(j * nx + i)] =
+                (1 - tx) * (1 - ty) * c(i0, j0) + tx * (1 - ty) * c(i0 + 1, j0) + (1 - tx) * ty * c(i0, j0 + 1) +
+                tx * ty * c(i0 + 1, j0 + 1);
+        }
+    Eigen::ConjugateGradient<Eigen::SparseMatrix<double>, Eigen::Lower | Eigen::Upper,
+                             Eigen::IncompleteCholesky<double>> cg;
+    // Relative residual; at sample_weight 10 the grid then changes by well under 1 mm.
+    cg.setTolerance(1e-8);
+    cg.setMaxIterations(4000);
+    cg.compute(sys.A);
+    if (debug) std::fprintf(stderr, "level %zux%zu: preconditioner at %.3f s\n", nx, ny, clock.seconds());
+    if (cg.info() != Eigen::Success)
+        throw InputError(std::string("grid: ") + who + ": could not precondition the system");
+    Eigen::VectorXd z = cg.solveWithGuess(sys.rhs, guess);
+    if (debug)
+        std::fprintf(stderr, "level %zux%zu: %ld CG iterations (error %g), done at %.3f s\n", nx, ny,
+                     long(cg.iterations()), cg.error(), clock.seconds());
+    if (!z.allFinite()) throw InputError(std::string("grid: ") + who + ": the solver failed");
+    return z;
+}
+
+GridLayer solve_spline(const Samples& s, const GridSpec& spec, const SplineEnergy& e, const char* who) {
+    if (s.size() < 3)
+        throw InputError(std::string("grid: ") + who + " needs at least 3 samples with z (got " +
+                         std::to_string(s.size()) + ")");
+    if (spec.nx < 3 || spec.ny < 3)
+        throw InputError(std::string("grid: ") + who + " needs a grid of at least 3 x 3 cells");
+    // Like GMT's surface, remove the least-squares plane first and put it back
+    // after: the spline then only models what the plane does not, so tension
+    // (whose energy penalises any slope) does not flatten the regional trend,
+    // and a plane is reproduced exactly by every variant.
+    Eigen::Matrix3d N = Eigen::Matrix3d::Zero();
+    Eigen::Vector3d b = Eigen::Vector3d::Zero();
+    const double xm = 0.5 * (spec.x0 + spec.x1()), ym = 0.5 * (spec.y0 + spec.y1());
+    for (std::size_t k = 0; k < s.size(); ++k) {
+        const Eigen::Vector3d r(1.0, s.x[k] - xm, s.y[k] - ym);
+        N += r * r.transpose();
+        b += r * s.z[k];
+    }
+    Eigen::Vector3d plane = N.ldlt().solve(b);
+    if (!plane.allFinite()) plane = Eigen::Vector3d(b[0] / double(s.size()), 0, 0);
+    Samples residual = s;
+    for (std::size_t k = 0; k < s.size(); ++k)
+        residual.z[k] -= plane[0] + plane[1] * (s.x[k] - xm) + plane[2] * (s.y[k] - ym);
+    const Eigen::VectorXd z = solve_level(residual, spec, e, who);
     GridLayer g("elevation", spec);
-    for (std::size_t k = 0; k < n; ++k) g.values[k] = static_cast<float>(z[static_cast<Eigen::Index>(k)]);
+    for (std::size_t j = 0; j < spec.ny; ++j)
+        for (std::size_t i = 0; i < spec.nx; ++i) {
+            const std::size_t k = j * spec.nx + i;
+            g.values[k] = static_cast<float>(z[static_cast<Eigen::Index>(k)] + plane[0] +
+                                             plane[1] * (spec.xc(i) - xm) + plane[2] * (spec.yc(j) - ym));
+        }
     return g;
 }
 
