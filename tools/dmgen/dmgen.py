@@ -304,10 +304,10 @@ def make_buildings(args, terrain, town, lattice_x, lattice_y):
                     return False
         if not dry(ring):
             return False
-        floors = rng.randint(1, 5)
+        floors = rng.randint(args.floors[0], args.floors[1])
         t = rng.choices(types, weights)[0]
         placed.append({"ring": ring, "bbox": bb, "type": t, "code": BUILDING_CODES[t], "floors": floors,
-                       "height": 3.0 * floors, "shape": shape})
+                       "height": args.floor_height * floors, "shape": shape})
         for c in cells(bb):
             buckets.setdefault(c, []).append(placed[-1])
         return True
@@ -671,6 +671,9 @@ def main(argv=None):
     ap.add_argument("--edge-buildings", type=int, default=2, help="buildings straddling each sheet edge line of the town")
     ap.add_argument("--building-types", default="ordinary:6,solid:2,shed_ordinary:1,shed_solid:1",
                     help="types and weights")
+    ap.add_argument("--floors", type=int, nargs=2, default=[1, 5], metavar=("MIN", "MAX"),
+                    help="floors of each building, uniform in MIN..MAX (truth only: DM has no floors field)")
+    ap.add_argument("--floor-height", type=float, default=3.0, help="m per floor, for the truth's building height")
     ap.add_argument("--town", type=float, nargs=4, metavar=("X0", "Y0", "X1", "Y1"),
                     help="box (east, north, m) holding the town; the same box and seed on adjacent sheets give one town")
     ap.add_argument("--names", type=int, default=5, help="a full-width name annotation (8131) on every n-th building; 0 none")

@@ -18,7 +18,7 @@ if(CMDHUB_BUILD_TESTS)
   if(CMDHUB_CLANGXX)
     add_test(NAME dmd_fuzz COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run.sh 20
              ${CMAKE_CURRENT_BINARY_DIR}/fuzz)
-    set_tests_properties(dmd_fuzz PROPERTIES LABELS "fuzz" TIMEOUT 300
+    set_tests_properties(dmd_fuzz PROPERTIES LABELS "fuzz;long" TIMEOUT 300
                          ENVIRONMENT "CXX_FUZZ=${CMDHUB_CLANGXX}")
   endif()
 endif()

@@ -18,6 +18,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "cmdhub/cmd_file.hpp"
 #include "cmdhub/error.hpp"
 #include "cmdhub/plugin.hpp"
 #include "cmdhub/registry.hpp"
@@ -826,13 +827,21 @@ TEST(DmdCli, FolderOfSheetsToCmdFile) {
     const fs::path out = scratch() / "town.h5";
     auto r = sh(cmdconvert() + " --from dmd --to cmd --input " + dir.string() + " --output " + out.string());
     ASSERT_EQ(r.code, 0) << r.err;
-    auto o = sh("h5ls -r " + out.string());
-    EXPECT_NE(o.out.find("buildings"), std::string::npos) << o.out << o.err;
     EXPECT_NE(r.out.find("sheets 09LD013,09LD014"), std::string::npos) << r.out;
     std::set<int> ids;
     for (const auto* t : {&ta, &tb})
         for (const auto& x : (*t)["buildings"]) ids.insert(x["id"].get<int>());
-    EXPECT_NE(r.out.find("dmd: buildings " + std::to_string(ids.size()) + " "), std::string::npos) << r.out;
+    // The CMD file holds one polygon per building of the town, ids unique, zone IX.
+    const Dataset back = cmd::read_cmd_file(out);
+    EXPECT_EQ(back.meta.crs_epsg, 6677);
+    const auto& bl = layer(back, "buildings");
+    EXPECT_EQ(bl.features.size(), ids.size());
+    std::set<std::int64_t> got;
+    for (const auto& f : bl.features) got.insert(*f.get_int("building_id"));
+    EXPECT_EQ(got.size(), bl.features.size());
+    EXPECT_EQ(layer(back, "contours").features.size(), layer(read({(dir / "09LD013.dm").string(),
+                                                                    (dir / "09LD014.dm").string()}),
+                                                               "contours").features.size());
 }
 
 TEST(DmdCli, BadSheetGivesOneLineAndNoOutput) {
