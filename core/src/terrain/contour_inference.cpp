@@ -81,21 +81,6 @@ P closest_on_segment(P p, P a, P b) {
     return {a.x + t * ux, a.y + t * uy};
 }
 
-// Closest pair of points of two segments that do not cross: the minimum is
-// attained with an end point of one of them.
-std::pair<P, P> closest_pair(P a0, P a1, P b0, P b1) {
-    std::pair<P, P> best{a0, closest_on_segment(a0, b0, b1)};
-    double d = dist2(best.first, best.second);
-    auto consider = [&](P p, P q) {
-        const double e = dist2(p, q);
-        if (e < d) { d = e; best = {p, q}; }
-    };
-    consider(a1, closest_on_segment(a1, b0, b1));
-    consider(closest_on_segment(b0, a0, a1), b0);
-    consider(closest_on_segment(b1, a0, a1), b1);
-    return best;
-}
-
 // Parameter t along p0-p1 where it crosses q0-q1 (proper or touching), or -1.
 double crossing_t(P p0, P p1, P q0, P q1) {
     const double rx = p1.x - p0.x, ry = p1.y - p0.y, sx = q1.x - q0.x, sy = q1.y - q0.y;
@@ -524,6 +509,10 @@ void ContourElevationInference::step_a() {
     }
 }
 
+// The closest approach of l_i to the labelled contours on one side, found
+// from l_i's vertices (a point query is much cheaper than a segment one).
+// The pair may miss the exact closest pair by part of a segment; that does
+// not matter for (c), whose count check holds along any segment between them.
 bool ContourElevationInference::nearest_labelled(std::uint32_t i, bool lower, std::uint32_t& j, P& pi, P& pj,
                                                  double& d) const {
     const Line& li = lines_[i];
@@ -531,10 +520,11 @@ bool ContourElevationInference::nearest_labelled(std::uint32_t i, bool lower, st
     double best = std::numeric_limits<double>::infinity();
     bool found = false;
     std::vector<SegValue> out;
-    for (std::size_t k = 0; k + 1 < li.pts.size(); ++k) {
+    const std::size_t nv = li.closed ? li.pts.size() - 1 : li.pts.size();
+    for (std::size_t k = 0; k < nv; ++k) {
         out.clear();
-        const BSeg s(bp(li.pts[k]), bp(li.pts[k + 1]));
-        lab_.query(bgi::nearest(s, 1) && bgi::satisfies([&](const SegValue& v) {
+        const BPoint q(li.pts[k].x, li.pts[k].y);
+        lab_.query(bgi::nearest(q, 1) && bgi::satisfies([&](const SegValue& v) {
                        const double z = lines_[v.line].z;
                        return lower ? z < zi - eps : z > zi + eps;
                    }),
@@ -542,9 +532,9 @@ bool ContourElevationInference::nearest_labelled(std::uint32_t i, bool lower, st
         if (out.empty()) return false;  // none in that direction at all
         const auto& v = out[0];
         const Line& lj = lines_[v.line];
-        auto cp = closest_pair(li.pts[k], li.pts[k + 1], lj.pts[v.index], lj.pts[v.index + 1]);
-        const double dd = dist2(cp.first, cp.second);
-        if (dd < best) { best = dd; j = v.line; pi = cp.first; pj = cp.second; found = true; }
+        const P to = closest_on_segment(li.pts[k], lj.pts[v.index], lj.pts[v.index + 1]);
+        const double dd = dist2(li.pts[k], to);
+        if (dd < best) { best = dd; j = v.line; pi = li.pts[k]; pj = to; found = true; }
     }
     d = std::sqrt(best);
     return found;

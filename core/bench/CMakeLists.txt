@@ -1,0 +1,8 @@
+# Terrain benchmarks (issue 4). Needs add_subdirectory(core/bench) from the top
+# level (or core/CMakeLists.txt) when CMDHUB_BUILD_BENCH is on.
+find_package(benchmark REQUIRED)
+add_executable(terrain_bench terrain_bench.cpp)
+target_link_libraries(terrain_bench PRIVATE cmdhub_core benchmark::benchmark benchmark::benchmark_main)
+# Prints the accuracy / timing table; terrain_vs_gmt.sh runs it beside GMT's surface.
+add_executable(terrain_figures terrain_figures.cpp)
+target_link_libraries(terrain_figures PRIVATE cmdhub_core)
