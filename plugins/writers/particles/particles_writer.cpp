@@ -40,11 +40,10 @@ public:
         o.add("n0", "boundary thickness in particle layers (paper: 2)", n0_, 2);
         o.add("extent", "xmin,ymin,xmax,ymax of the model, m (default: the whole elevation grid)", extent_, {});
         o.add_repeatable("fluid-box",
-                         "xmin,ymin,xmax,ymax,surface_z: water up to elevation surface_z over the box (repeatable)",
+                         "xmin,ymin,xmax,ymax,surface_z: water up to elevation surface_z over the box",
                          fluid_boxes_);
         o.add_repeatable("fluid-depth",
-                         "xmin,ymin,xmax,ymax,depth: water `depth` m above the ground elevation over the box "
-                         "(repeatable)",
+                         "xmin,ymin,xmax,ymax,depth: water `depth` m above the ground elevation over the box",
                          fluid_depths_);
         o.add("fluid-clearance",
               "lowest fluid particle at least this far above the ground or roof, in units of d0 (>= 0.5)",

@@ -6,6 +6,14 @@ cmd_add_test(NAME particles_writer_test SOURCES test_particles_writer.cpp)
 add_dependencies(particles_writer_test cmd_writer_particles)
 target_include_directories(particles_writer_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 
+# cmdconvert --from cmd --to particles (needs the cmd reader: a build with
+# CMDHUB_PLUGINS set must list cmd too).
+if(TARGET cmdconvert AND TARGET cmd_reader_cmd)
+  cmd_add_test(NAME particles_cli_test SOURCES test_particles_cli.cpp)
+  add_dependencies(particles_cli_test cmdconvert cmd_reader_cmd cmd_writer_particles)
+  target_include_directories(particles_cli_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+endif()
+
 # ParaView opens the file (issue 5): a model with a count known by hand is
 # written, then pvpython reads its XDMF sidecar and counts the points. No
 # rendering, so no display is needed. tools/setup installs ParaView (Debian
