@@ -68,6 +68,14 @@ private:
     iconv_t cd_;
 };
 
+// "E2 element 2101 #5", for messages. Built with snprintf: GCC 12 warns
+// falsely (-Wrestrict, PR 105651) on "E" + std::to_string(...).
+std::string element_tag(const Element& el) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "E%d element %d #%d", el.type, el.code, el.element_id);
+    return buf;
+}
+
 std::string trimmed(std::string_view s) {
     std::size_t a = 0, b = s.size();
     while (a < b && s[a] == ' ') ++a;
@@ -331,8 +339,7 @@ private:
         el.attr_value = r_.integer(i, 49, 56, "attribute value");
         el.acquired = r_.small(i, 65, 69, "acquisition date");
 
-        const std::string tag = "E" + std::to_string(el.type) + " element " + std::to_string(el.code) + " #" +
-                                std::to_string(el.element_id);
+        const std::string tag = element_tag(el);
         if (el.data_count < 0) r_.fail(i, tag + ": negative data count " + std::to_string(el.data_count));
         skip(i, el.record_count, tag);
         const auto expect_records = [&](int want, const std::string& why) {
@@ -434,8 +441,7 @@ private:
                               "sheet (%.0f x %.0f m)",
                               k + 1, x * h.unit_m, y * h.unit_m, (xmax - tol) * h.unit_m,
                               (ymax - tol) * h.unit_m);
-                r_.fail(rec, "E" + std::to_string(el.type) + " element " + std::to_string(el.code) + " #" +
-                                 std::to_string(el.element_id) + ": " + buf);
+                r_.fail(rec, element_tag(el) + ": " + buf);
             }
         }
     }
