@@ -1,0 +1,27 @@
+#!/usr/bin/env bash
+# Runs our gridders and GMT's surface side by side on the same samples of the
+# synthetic sheet of terrain_figures (2 km x 1.5 km, 2 m contours, 5 m grid)
+# and prints RMS / max error against the analytic terrain, inside the hull of
+# the samples and over the whole sheet, with the time each took.
+#   core/bench/terrain_vs_gmt.sh BUILD_DIR
+# Needs `gmt` (Debian package gmt) for the GMT rows; without it prints ours only.
+set -euo pipefail
+build=${1:?usage: terrain_vs_gmt.sh BUILD_DIR}
+fig=$build/bin/terrain_figures
+[ -x "$fig" ] || fig=$build/core/bench/terrain_figures
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+"$fig" --samples "$work/samples.xyz"
+if ! command -v gmt >/dev/null; then
+  echo "gmt not found: GMT rows skipped (apt-get install gmt)"
+  exit 0
+fi
+echo "GMT $(gmt --version) surface on the same samples (pixel registration = our cell centres):"
+for t in 0 b0.5 b1 0.25 0.35; do
+  s=$(date +%s.%N)
+  gmt surface "$work/samples.xyz" -R0/2000/0/1500 -I5 -r -T$t -G"$work/g.nc" 2>/dev/null
+  e=$(date +%s.%N)
+  gmt grd2xyz "$work/g.nc" > "$work/g.xyz"
+  line=$("$fig" --score "gmt surface -T$t" "$work/g.xyz" | tail -1)
+  printf '%s  %.2f s wall\n' "$line" "$(echo "$e - $s" | bc)"
+done
