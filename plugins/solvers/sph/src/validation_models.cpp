@@ -65,3 +65,43 @@ double poiseuille_velocity(double z, double t, double L, double nu, double F) {
 }
 
 }  // namespace cmd::sph
+
+namespace cmd::sph {
+
+const std::vector<FrontPoint>& martin_moyce_front() {
+    // martin_moyce_1952_n2_2_a2.25in_front.csv and ..._a1.125in_front.csv
+    // (PySPH's digitisation of Martin & Moyce 1952 Fig. 3), every point.
+    static const std::vector<FrontPoint> v = {
+        {0.832, 1.217}, {1.219, 1.474}, {1.997, 2.292}, {2.547, 2.995}, {3.345, 4.134},
+        {0.849, 1.245}, {1.212, 1.443}, {1.602, 1.884}, {2.283, 2.689}, {2.950, 3.728}, {3.598, 4.528}};
+    return v;
+}
+
+const std::vector<FrontPoint>& koshizuka_oka_experiment_front() {
+    static const std::vector<FrontPoint> v = {{0.0, 1.000},   {0.381, 1.111}, {0.769, 1.252},
+                                              {1.153, 1.505}, {1.537, 1.892}, {1.935, 2.241},
+                                              {2.323, 2.615}, {2.719, 3.003}, {3.096, 3.624}};
+    return v;
+}
+
+const std::vector<FrontPoint>& koshizuka_oka_mps_front() {
+    static const std::vector<FrontPoint> v = {
+        {0.000, 1.002}, {0.227, 1.019}, {0.416, 1.091}, {0.591, 1.205}, {0.778, 1.351}, {0.958, 1.512},
+        {1.095, 1.637}, {1.226, 1.771}, {1.381, 1.931}, {1.536, 2.100}, {1.684, 2.268}, {1.858, 2.480},
+        {2.043, 2.707}, {2.278, 3.004}, {2.451, 3.251}, {2.604, 3.481}, {2.752, 3.700}, {2.943, 3.997}};
+    return v;
+}
+
+ParticleData dam_break_model(double a, int per_a, double length_a, bool two_d, int ny) {
+    TankSpec s;
+    s.d0 = a / per_a;
+    s.nx = static_cast<int>(std::lround(length_a * per_a));
+    s.fx = per_a;
+    s.fz = 2 * per_a;
+    s.nz_wall = static_cast<int>(std::lround(2.5 * per_a));
+    s.ny = two_d ? 0 : ny;
+    s.fy = s.ny;
+    return tank_model(s);
+}
+
+}  // namespace cmd::sph

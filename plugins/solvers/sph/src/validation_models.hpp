@@ -37,3 +37,21 @@ double couette_velocity(double z, double t, double L, double nu, double v0);
 double poiseuille_velocity(double z, double t, double L, double nu, double F);
 
 }  // namespace cmd::sph
+
+namespace cmd::sph {
+
+// Martin & Moyce (1952) surge front, n^2 = 2 (column a wide, 2a high): the
+// digitised points of ../shared/sph-validation-data (a = 2.25 in and
+// 1.125 in), as (T = t sqrt(2 g / a), Z = front / a).
+struct FrontPoint { double T, Z; };
+const std::vector<FrontPoint>& martin_moyce_front();
+// Koshizuka & Oka (1996), same column (L wide, 2L high): their experiment and
+// their MPS computation (koshizuka_oka_1996_exp_front.csv, _mps_front.csv).
+const std::vector<FrontPoint>& koshizuka_oka_experiment_front();
+const std::vector<FrontPoint>& koshizuka_oka_mps_front();
+
+// The 2D dam-break model for it: column a x 2a (`per_a` particles per a)
+// in a tank `length_a` a long with walls 2.5 a high.
+ParticleData dam_break_model(double a, int per_a, double length_a, bool two_d, int ny = 0);
+
+}  // namespace cmd::sph

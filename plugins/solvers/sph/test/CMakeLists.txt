@@ -2,5 +2,13 @@ cmd_add_test(NAME sph_kernel_test SOURCES test_kernel.cpp LIBRARIES cmd_sph_engi
 cmd_add_test(NAME sph_channel_test SOURCES test_channel.cpp LIBRARIES cmd_sph_engine)
 cmd_add_test(NAME sph_channel_long_test SOURCES test_channel_long.cpp LIBRARIES cmd_sph_engine
              LABELS long TIMEOUT 3000)
+# Long variants are the same sources built with SPH_LONG (ctest labels are per executable).
 cmd_add_test(NAME sph_hydrostatic_test SOURCES test_hydrostatic.cpp LIBRARIES cmd_sph_engine)
+cmd_add_test(NAME sph_hydrostatic_long_test SOURCES test_hydrostatic.cpp LIBRARIES cmd_sph_engine
+             LABELS long TIMEOUT 3000)
+target_compile_definitions(sph_hydrostatic_long_test PRIVATE SPH_LONG=1)
 cmd_add_test(NAME sph_run_test SOURCES test_run.cpp LIBRARIES cmd_sph_engine)
+cmd_add_test(NAME sph_dambreak_test SOURCES test_dambreak.cpp LIBRARIES cmd_sph_engine)
+cmd_add_test(NAME sph_dambreak_long_test SOURCES test_dambreak.cpp LIBRARIES cmd_sph_engine
+             LABELS long TIMEOUT 3000)
+target_compile_definitions(sph_dambreak_long_test PRIVATE SPH_LONG=1)
