@@ -323,3 +323,30 @@ TEST(ContourElevationInference, IntervalFromLabelledContoursOrMapLevelOrError) {
     EXPECT_EQ(re.r_percent, 0.0);
     EXPECT_THROW(inference_mode_from_string("magic"), OptionError);
 }
+
+TEST(ContourElevationInference, NestingNeedsTheDepressionConvention) {
+    // A pit with its bottom at 12.7 m: rings 14 (innermost) .. 22, the point
+    // inside ring 14 has candidates 12 and 14, both main levels.
+    ShapeLayer l;
+    std::vector<double> truth;
+    for (int k = 0; k < 5; ++k) add_contour(l, truth, circle(0, 0, 20.0 + 20 * k), 14.0 + 2 * k, kind_for(14.0 + 2 * k, true));
+    ShapeLayer pts;
+    pts.geometry = GeometryType::Point;
+    add_point(pts, 0, 0, 12.7);
+    InferenceOptions o;
+    o.mode = InferenceMode::Extended;
+    o.dz = 2;
+    // Marked depression_*: the ground inside is lower, so the ring is the level above the point.
+    ShapeLayer a = l;
+    auto r = infer_contour_elevations(a, &pts, o, &truth);
+    EXPECT_EQ(r.by_nesting, 1u);
+    EXPECT_EQ(a.features[0].get_real("z").value_or(-1), 14.0);
+    EXPECT_EQ(r.wrong, 0u);
+    // Drawn with ordinary rings and the convention turned off: nesting is not used.
+    ShapeLayer b = l;
+    for (auto& f : b.features) f.attributes["kind"] = std::string(*f.get_text("kind")).substr(11);
+    o.rings_enclose_higher_ground = false;
+    auto r2 = infer_contour_elevations(b, &pts, o, &truth);
+    EXPECT_EQ(r2.by_nesting, 0u);
+    EXPECT_EQ(r2.n, 0u);
+}

@@ -469,7 +469,7 @@ void ContourElevationInference::step_a() {
         // lies on the ring's summit (or pit, for a depression contour), so the
         // ring is the level just below (above) the point. Only where the data
         // marks depressions (it carries kinds).
-        if (!has_kinds_ || !l.closed) continue;
+        if (!o_.rings_enclose_higher_ground || !has_kinds_ || !l.closed) continue;
         std::vector<P> ring = l.pts;
         auto inside = [&](P p) {
             bool in = false;

@@ -44,6 +44,11 @@ struct InferenceOptions {
     double on_line_fraction = 0.05;
     // Every `index_every`-th level is an index contour (kind "index").
     int index_every = 5;
+    // Extended, nesting: a closed contour that is not marked depression_*
+    // encloses higher ground (the map convention; DM codes depressions
+    // apart). Used only when the layer carries kinds. Turn off for data that
+    // draws pits with ordinary contours.
+    bool rings_enclose_higher_ground = true;
 };
 
 struct InferenceResult {
