@@ -3,6 +3,7 @@
 // CMD layers and the joins across sheet edges in dm_dataset.cpp.
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <sstream>
 
 #include "cmdhub/error.hpp"
@@ -83,7 +84,8 @@ private:
         const double total_s = clock.seconds();
 
         // Issue 4 hook: contour elevation inference (SPEC 6) and the grids
-        // (SPEC 7) take the finished Dataset here.
+        // (SPEC 7) take the finished Dataset `ds` here, before provenance and
+        // report are filled in below.
 
         std::ostringstream optline;
         optline << "ignore-contour-z=" << (ignore_contour_z_ ? "true" : "false") << "; datum=" << datum_
@@ -114,6 +116,22 @@ private:
             jfiles.push_back(jf);
         }
         ds.meta.extra["dmd.sheets"] = sheet_ids;
+        // For the contour inference (issue 4): the map level implies dz, and
+        // attr_value x unit is the stored z that --dmd.ignore-contour-z hides.
+        std::set<int> levels;
+        std::set<double> units;
+        for (const auto& f : files)
+            for (const auto& s : f.sheets) {
+                levels.insert(s.header.map_level);
+                units.insert(s.header.unit_m);
+            }
+        const auto joined = [](const auto& set) {
+            std::ostringstream o;
+            for (auto v : set) o << (o.tellp() > 0 ? "," : "") << v;
+            return o.str();
+        };
+        ds.meta.extra["dmd.map_level"] = joined(levels);
+        ds.meta.extra["dmd.unit_m"] = joined(units);
         ds.meta.extra["dmd.datum"] = mo.jgd2000 ? "JGD2000" : "JGD2011";
         ds.meta.extra["dmd.zone"] = std::to_string(st.zone);
 

@@ -738,6 +738,9 @@ TEST(DmdPlugin, LoadsAndReportsThroughTheRegistry) {
     EXPECT_EQ(ds.meta.crs_epsg, 2444);  // JGD2000 zone II, as the sample's geojson
     ASSERT_EQ(ds.meta.provenance.size(), 1u);
     EXPECT_NE(ds.meta.provenance[0].options.find("datum=JGD2000"), std::string::npos);
+    EXPECT_EQ(ds.meta.extra.at("dmd.sheets"), "02JF711");
+    EXPECT_EQ(ds.meta.extra.at("dmd.map_level"), "1000");
+    EXPECT_EQ(ds.meta.extra.at("dmd.unit_m"), "0.001");
     const auto& j = report.json["dmd"];
     EXPECT_EQ(j["records"].get<int>(), 6878);
     EXPECT_EQ(j["buildings"]["polygons"].get<int>(), 19);
