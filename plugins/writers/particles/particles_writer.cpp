@@ -31,6 +31,8 @@ std::string fixed(double v, int digits) {
     return buf;
 }
 
+constexpr std::size_t kMaxParticles = 1000000000;  // 10^9: about 60 GB with the write buffer
+
 }  // namespace
 
 class ParticlesWriter : public Writer {
@@ -90,6 +92,12 @@ private:
         std::size_t n_boundary = 0;
         for (auto c : bcount) n_boundary += c;
         const std::size_t n = n_boundary + fcols.total;
+        // 37 bytes a particle plus the position buffer of the write: stop
+        // before an allocation the machine cannot make.
+        if (n > kMaxParticles)
+            throw InputError("the model would have " + with_commas(n) + " particles (" + with_commas(n_boundary) +
+                             " boundary, " + with_commas(fcols.total) + " fluid), more than " +
+                             with_commas(kMaxParticles) + ": check the heights in the grids, d0 and the fluid regions");
 
         // Exact sizes first: one allocation per field, no solver fields.
         ParticleData p;

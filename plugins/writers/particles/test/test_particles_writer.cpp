@@ -372,6 +372,12 @@ TEST(ParticlesWriter, BadInputFailsWithoutOutput) {
     negative.grids["building_height"].at(2, 2) = -3.0f;
     auto tall = good;
     tall.grids["building_height"].at(2, 2) = 1e9f;
+    // Every other column 5 km high at d0 = 1 cm: 5 x 10^5 layers each, 1.2 x
+    // 10^9 particles in all, refused before anything is allocated.
+    cmd::GridLayer cz("elevation", pt::spec(80, 60, 0.01), 0.0f), ch("building_height", cz.spec, 0.0f);
+    for (std::size_t j = 0; j < 60; ++j)
+        for (std::size_t i = 0; i < 80; ++i) ch.at(i, j) = (i + j) % 2 ? 5000.0f : 0.0f;
+    const auto huge = pt::city(cz, ch);
 
     struct Case {
         const char* name;
@@ -385,6 +391,7 @@ TEST(ParticlesWriter, BadInputFailsWithoutOutput) {
         {"nodata height", &nodata, {{"d0", "1"}}, "nodata"},
         {"negative height", &negative, {{"d0", "1"}}, "negative"},
         {"absurd height", &tall, {{"d0", "1"}}, "particle layers"},
+        {"too many particles", &huge, {{"d0", "0.01"}}, "more than 1,000,000,000"},
         {"negative d0", &good, {{"d0", "-1"}}, "d0"},
         {"n0 zero", &good, {{"n0", "0"}}, "n0"},
         {"extent of 3 numbers", &good, {{"extent", "0,0,5"}}, "four numbers"},
