@@ -1,0 +1,21 @@
+# Models and comparisons of the SPH validation cases, and the end-to-end
+# ctests that run them through `mpirun -np 1 cmdsolve`.
+add_executable(sph-validation-model sph_validation_model.cpp)
+target_link_libraries(sph-validation-model PRIVATE cmd_sph_engine)
+
+if(CMDHUB_BUILD_TESTS)
+  set(_env "CMDHUB_PLUGIN_PATH=${CMDHUB_PLUGIN_BUILD_DIR}"
+           "OMPI_ALLOW_RUN_AS_ROOT=1" "OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1"
+           "OMPI_MCA_rmaps_base_oversubscribe=1"
+           "MPIEXEC=${MPIEXEC_EXECUTABLE}" "CMDSOLVE=$<TARGET_FILE:cmdsolve>"
+           "SPH_MODEL=$<TARGET_FILE:sph-validation-model>")
+  # Poiseuille to t = 20 s through cmdsolve under mpirun -np 1: the error at
+  # t = 10 and 20 s must stay under 1 % of the steady speed.
+  add_test(NAME sph_cmdsolve_poiseuille_np_1
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_cmdsolve.sh poiseuille ${CMAKE_CURRENT_BINARY_DIR}/e2e)
+  # cmdsolve's errors: unknown case key, bad value, missing model, faults.
+  add_test(NAME sph_cmdsolve_errors
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_cmdsolve.sh errors ${CMAKE_CURRENT_BINARY_DIR}/e2e-errors)
+  set_tests_properties(sph_cmdsolve_poiseuille_np_1 sph_cmdsolve_errors PROPERTIES ENVIRONMENT "${_env}" TIMEOUT 600)
+  set_tests_properties(sph_cmdsolve_poiseuille_np_1 PROPERTIES PROCESSORS 1)
+endif()

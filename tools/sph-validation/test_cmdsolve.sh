@@ -1,0 +1,52 @@
+#!/usr/bin/env bash
+# End-to-end checks of cmdsolve with the sph plugin (run by ctest; needs
+# MPIEXEC, CMDSOLVE, SPH_MODEL and CMDHUB_PLUGIN_PATH in the environment).
+#   test_cmdsolve.sh poiseuille WORKDIR   model -> mpirun -np 1 cmdsolve -> compare
+#   test_cmdsolve.sh errors WORKDIR       bad input gives one line and exit 1
+set -u
+here=$(cd "$(dirname "$0")" && pwd)
+what=$1 work=$2
+rm -rf "$work" && mkdir -p "$work"
+fail() { echo "FAIL: $*"; exit 1; }
+
+if [ "$what" = poiseuille ]; then
+  "$SPH_MODEL" make poiseuille --d0 1 --output "$work/model.h5" || fail "model"
+  "$MPIEXEC" -np 1 --oversubscribe "$CMDSOLVE" --solver sph --model "$work/model.h5" \
+      --case "$here/cases/poiseuille.ini" --output "$work/run" --sph.time.end 20 || fail "cmdsolve exit $?"
+  for f in report.json snapshots.xmf snapshots/snap_000000.h5 snapshots/snap_000002.h5; do
+    [ -f "$work/run/$f" ] || fail "missing $f"
+  done
+  grep -q '"fluid_particle_steps_per_second"' "$work/run/report.json" || fail "report.json has no sph figures"
+  "$SPH_MODEL" compare poiseuille "$work/run" --csv "$work/poiseuille.csv" --max-error 0.01 || fail "error above 1 %"
+  echo "PASS"
+  exit 0
+fi
+
+# errors: each must exit 1 with exactly one line on stderr, starting "cmdsolve: error:".
+"$SPH_MODEL" make poiseuille --d0 1 --output "$work/model.h5" >/dev/null || fail "model"
+check() {  # name, expected text, cmdsolve args...
+  local name=$1 text=$2; shift 2
+  "$CMDSOLVE" "$@" >"$work/$name.out" 2>"$work/$name.err"
+  local rc=$?
+  [ $rc -eq 1 ] || fail "$name: exit $rc, expected 1"
+  [ "$(wc -l <"$work/$name.err")" -eq 1 ] || { cat "$work/$name.err"; fail "$name: not one line"; }
+  grep -q '^cmdsolve: error: ' "$work/$name.err" || fail "$name: no 'cmdsolve: error:' prefix"
+  grep -qF -- "$text" "$work/$name.err" || { cat "$work/$name.err"; fail "$name: message lacks '$text'"; }
+}
+printf '[fluid]\nrho0 = 1000\nrh0 = 3\n' >"$work/unknown.ini"
+check unknown_key "unknown.ini: unknown key 'fluid.rh0'; valid keys of sph: time.end" \
+  --solver sph --model "$work/model.h5" --case "$work/unknown.ini" --output "$work/r1"
+printf '[time]\nend = soon\n' >"$work/badvalue.ini"
+check bad_value "badvalue.ini" --solver sph --model "$work/model.h5" --case "$work/badvalue.ini" --output "$work/r2"
+check no_model "nothere.h5" --solver sph --model "$work/nothere.h5" --case "$here/cases/poiseuille.ini" --output "$work/r3"
+check no_solver "no solver plugin named 'nosuch'" --solver nosuch --model "$work/model.h5" --case "$here/cases/poiseuille.ini" --output "$work/r4"
+check bad_cli_key "unknown key 'time.ends'" --solver sph --model "$work/model.h5" --case "$here/cases/poiseuille.ini" \
+  --output "$work/r5" --sph.time.ends 3
+# A fault: a step 100 times too long blows the run up; the line names the step and particle.
+check fault "last good snapshot" --solver sph --model "$work/model.h5" --case "$here/cases/poiseuille.ini" \
+  --output "$work/r6" --sph.time.dt 2.0 --sph.time.end 400
+grep -q "particle id" "$work/fault.err" || fail "fault: no particle named"
+[ -f "$work/r6/snapshots/snap_000000.h5" ] || fail "fault: first snapshot not kept"
+"$CMDSOLVE" --help-plugin sph --plugin-path "$CMDHUB_PLUGIN_PATH" >"$work/help.out" || fail "--help-plugin"
+grep -q "time.end <real> (default 1)" "$work/help.out" || fail "--help-plugin lacks time.end with its default"
+echo "PASS"
