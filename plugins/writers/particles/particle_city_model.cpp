@@ -327,12 +327,14 @@ FluidParticleSampler::Columns FluidParticleSampler::columns(const ModelGrid& g,
         std::size_t inside = 0;
         // Column centres xc(i) in [xmin, xmax): from about (xmin - x0)/d0 - 1/2,
         // one early so that rounding cannot skip a centre on the edge.
-        auto first = [](double lo, double c0, double d) {
-            return std::max(0.0, std::ceil((lo - c0) / d - 0.5) - 1.0);
+        // Clamped to [0, n] before the cast (a box far outside the model).
+        auto first = [](double lo, double c0, double d, std::size_t n) {
+            double f = std::clamp(std::ceil((lo - c0) / d - 0.5) - 1.0, 0.0, static_cast<double>(n));
+            return static_cast<std::size_t>(f);
         };
-        for (auto j = static_cast<std::size_t>(first(fr.box.ymin, s.y0, s.dy)); j < s.ny && s.yc(j) < fr.box.ymax; ++j) {
+        for (auto j = first(fr.box.ymin, s.y0, s.dy, s.ny); j < s.ny && s.yc(j) < fr.box.ymax; ++j) {
             if (s.yc(j) < fr.box.ymin) continue;
-            for (auto i = static_cast<std::size_t>(first(fr.box.xmin, s.x0, s.dx)); i < s.nx && s.xc(i) < fr.box.xmax; ++i) {
+            for (auto i = first(fr.box.xmin, s.x0, s.dx, s.nx); i < s.nx && s.xc(i) < fr.box.xmax; ++i) {
                 if (s.xc(i) < fr.box.xmin) continue;
                 const std::size_t k = j * s.nx + i;
                 ++inside;

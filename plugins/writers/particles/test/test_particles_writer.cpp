@@ -400,6 +400,7 @@ TEST(ParticlesWriter, BadInputFailsWithoutOutput) {
         {"fluid box of 4 numbers", &good, {{"fluid-box", "0,0,5,5"}}, "five numbers"},
         {"fluid box text", &good, {{"fluid-box", "0,0,5,5,deep"}}, "not a finite number"},
         {"fluid box outside", &good, {{"fluid-box", "100,100,105,105,3"}}, "holds no particle column"},
+        {"fluid box far outside", &good, {{"fluid-box", "1e300,1e300,2e300,2e300,3"}}, "holds no particle column"},
         {"fluid below ground", &good, {{"fluid-box", "0,0,5,5,0.5"}}, "makes no fluid particle"},
         {"negative depth", &good, {{"fluid-depth", "0,0,5,5,-2"}}, "depth must be positive"},
         {"clearance too small", &good, {{"fluid-clearance", "0.2"}, {"fluid-box", "0,0,5,5,3"}}, "at least 0.5"},
