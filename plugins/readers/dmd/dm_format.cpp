@@ -180,7 +180,7 @@ std::vector<std::string_view> split_records(std::string_view bytes, const std::s
 
 class Parser {
 public:
-    Parser(Records& r, File& f) : r_(r), f_(f) {}
+    Parser(Records& r, File& f, double outside_tol) : r_(r), f_(f), outside_tol_(outside_tol) {}
 
     void run() {
         std::size_t i = 0;
@@ -422,10 +422,10 @@ private:
     }
 
     // Relative coordinates lie in 0..extent (DM-FORMAT 1.6); a vertex farther
-    // out than 1 m is corrupt data, not a survey detail.
+    // out than the tolerance (1 m by default) is corrupt data, not a survey detail.
     void check_inside(std::size_t i, const Element& el) {
         const SheetHeader& h = sheet().header;
-        const double tol = 1.0 / h.unit_m;
+        const double tol = outside_tol_ / h.unit_m;
         const double xmax = static_cast<double>(h.ne_x - h.sw_x) / h.unit_m + tol;
         const double ymax = static_cast<double>(h.ne_y - h.sw_y) / h.unit_m + tol;
         const bool inline_pt = el.type == 7 || (el.type == 5 && el.data_count == 0);
@@ -450,6 +450,7 @@ private:
     File& f_;
     Iconv iconv_;
     int layer_ = 0;
+    double outside_tol_;
 };
 
 }  // namespace
@@ -468,24 +469,24 @@ std::string sjis_to_utf8(std::string_view sjis, const std::string& where) {
     return cv(sjis, where.empty() ? std::string() : where + ": ");
 }
 
-File parse(std::string_view bytes, const std::string& path) {
+File parse(std::string_view bytes, const std::string& path, double outside_tolerance_m) {
     File f;
     f.path = path;
     Records r(split_records(bytes, path, f), path);
     f.records = static_cast<std::int64_t>(r.size());
-    Parser p(r, f);
+    Parser p(r, f, outside_tolerance_m);
     p.run();
     return f;
 }
 
-File parse_file(const std::string& path) {
+File parse_file(const std::string& path, double outside_tolerance_m) {
     std::ifstream in(path, std::ios::binary);
     if (!in) throw InputError(path + ": cannot open the file");
     std::ostringstream ss;
     ss << in.rdbuf();
     if (in.bad()) throw InputError(path + ": read error");
     const std::string bytes = ss.str();
-    return parse(bytes, path);
+    return parse(bytes, path, outside_tolerance_m);
 }
 
 }  // namespace cmd::dm

@@ -87,10 +87,11 @@ struct File {
 };
 
 // Parse a whole file held in memory. `path` only names the file in errors.
-// Throws cmd::InputError("PATH: record N: problem") on malformed input.
-File parse(std::string_view bytes, const std::string& path);
+// Throws cmd::InputError("PATH: record N: problem") on malformed input,
+// including a vertex more than `outside_tolerance_m` outside its sheet.
+File parse(std::string_view bytes, const std::string& path, double outside_tolerance_m = 1.0);
 // Read the file from disk and parse it.
-File parse_file(const std::string& path);
+File parse_file(const std::string& path, double outside_tolerance_m = 1.0);
 
 // Shift_JIS (cp932) to UTF-8 via iconv; trailing blanks removed. Throws
 // InputError with `where` as prefix when the bytes are not valid cp932.

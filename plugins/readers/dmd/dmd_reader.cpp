@@ -34,6 +34,9 @@ public:
         o.add("arc-step", "largest angle (degrees) of one segment when E3 circles and E4 arcs are densified "
                           "to lines",
               arc_step_, 5.0);
+        o.add("outside-tolerance", "distance (m) a vertex may lie outside its sheet before the sheet is refused "
+                                   "as corrupt",
+              outside_tolerance_, 1.0);
     }
 
 private:
@@ -63,6 +66,8 @@ private:
             throw cmd::OptionError("dmd: option zone: " + std::to_string(zone_) + " is not a zone 1-19 (or 0)");
         if (!(join_tolerance_ > 0))
             throw cmd::OptionError("dmd: option join-tolerance: must be > 0 m");
+        if (!(outside_tolerance_ >= 0))
+            throw cmd::OptionError("dmd: option outside-tolerance: must be >= 0 m");
         if (!(arc_step_ > 0 && arc_step_ <= 90))
             throw cmd::OptionError("dmd: option arc-step: must be in (0, 90] degrees");
         mo.ignore_contour_z = ignore_contour_z_;
@@ -75,7 +80,7 @@ private:
         files.reserve(inputs.size());
         std::int64_t records = 0;
         for (const auto& p : inputs) {
-            files.push_back(cmd::dm::parse_file(p.string()));
+            files.push_back(cmd::dm::parse_file(p.string(), outside_tolerance_));
             records += files.back().records;
         }
         const double parse_s = clock.seconds();
@@ -89,7 +94,8 @@ private:
 
         std::ostringstream optline;
         optline << "ignore-contour-z=" << (ignore_contour_z_ ? "true" : "false") << "; datum=" << datum_
-                << "; zone=" << zone_ << "; join-tolerance=" << join_tolerance_ << "; arc-step=" << arc_step_;
+                << "; zone=" << zone_ << "; join-tolerance=" << join_tolerance_ << "; arc-step=" << arc_step_
+                << "; outside-tolerance=" << outside_tolerance_;
         std::string sheet_ids;
         nlohmann::json jfiles = nlohmann::json::array();
         for (const auto& f : files) {
@@ -195,6 +201,7 @@ private:
     int zone_ = 0;
     double join_tolerance_ = 0.01;
     double arc_step_ = 5.0;
+    double outside_tolerance_ = 1.0;
 };
 
 }  // namespace

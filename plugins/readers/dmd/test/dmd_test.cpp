@@ -441,6 +441,10 @@ TEST_F(DmdMalformed, CoordinatesOutsideTheSheet) {
     // 2D slot 2 of record 12 (E21103's first coordinate record): X = 9,999,999 mm.
     recs[11].replace(14, 7, "9999999");
     expect(recs, "12", "point 2 (X 9999.999 m, Y 8.440 m from the south-west corner) lies outside the sheet");
+    // 1.5 m beyond the north edge: refused by default, taken with a 2 m tolerance.
+    recs[11].replace(14, 7, "1501500");
+    expect(recs, "12", "point 2 (X 1501.500 m");
+    EXPECT_EQ(cmd::dm::parse(join_records(recs), "bad.dm", 2.0).sheets[0].elements[0].points[1].x, 1501500);
 }
 
 TEST_F(DmdMalformed, TruncatedHeaderAndUnknownUnit) {
