@@ -350,3 +350,51 @@ TEST(ContourElevationInference, NestingNeedsTheDepressionConvention) {
     EXPECT_EQ(r2.by_nesting, 0u);
     EXPECT_EQ(r2.n, 0u);
 }
+
+TEST(ContourElevationInference, IntervalFromIndexContoursAloneIsAFifth) {
+    // Only index contours carry z (10 m apart): the main interval is 2 m.
+    ShapeLayer l;
+    std::vector<double> truth;
+    for (int z : {10, 20, 30}) {
+        add_contour(l, truth, {Node{0, double(z)}, Node{100, double(z)}}, z, "index");
+        l.features.back().attributes["z"] = double(z);
+    }
+    add_contour(l, truth, {Node{0, 12}, Node{100, 12}}, 12, "main");
+    EXPECT_DOUBLE_EQ(estimate_contour_interval(l), 2.0);
+}
+
+TEST(ContourElevationInference, MainContoursMissingBetweenIndexContoursGiveNoLabel) {
+    // As in the real excerpt 02JF711 (index contours only): 10 .. 40 m with
+    // the main ones between them absent; 10 and 40 carry z.
+    ShapeLayer l;
+    std::vector<double> truth;
+    for (int z : {10, 20, 30, 40}) add_contour(l, truth, {Node{0, double(z) * 3}, Node{300, double(z) * 3}}, z, "index");
+    l.features[0].attributes["z"] = 10.0;
+    l.features[3].attributes["z"] = 40.0;
+    for (auto mode : {InferenceMode::Paper, InferenceMode::Extended}) {
+        ShapeLayer a = l;
+        InferenceOptions o;
+        o.mode = mode;
+        o.dz = 2;
+        auto r = infer_contour_elevations(a, nullptr, o, &truth);
+        EXPECT_EQ(r.n, 0u) << to_string(mode);  // (2 + 1) 2 != 30: skipped
+        EXPECT_EQ(r.wrong, 0u);
+    }
+}
+
+TEST(ContourElevationInference, AdjacencyRuleOnCompleteContoursLabelsMoreAndNeverWrongly) {
+    std::size_t more = 0;
+    for (std::uint32_t seed : {1u, 2u, 3u}) {
+        TracedMap m = traced_map(seed, 25), m2 = m;
+        InferenceOptions o;
+        o.mode = InferenceMode::Extended;
+        o.dz = 2;
+        auto base = infer_contour_elevations(m.contours, &m.points, o, &m.truth);
+        o.adjacency = true;
+        auto r = infer_contour_elevations(m2.contours, &m2.points, o, &m2.truth);
+        EXPECT_EQ(r.wrong, 0u) << "seed " << seed;
+        EXPECT_GE(r.n, base.n);
+        more += r.n - base.n;
+    }
+    EXPECT_GT(more, 0u);
+}

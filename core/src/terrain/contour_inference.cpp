@@ -323,7 +323,7 @@ void ContourElevationInference::choose_dz() {
             throw OptionError("inference: dz must be a positive number of metres (got " + std::to_string(o_.dz) + ")");
         dz_ = o_.dz;
         r_.dz_source = "option";
-    } else if (double e = estimate_contour_interval(layer_); e > 0) {
+    } else if (double e = estimate_contour_interval(layer_, o_.index_every); e > 0) {
         dz_ = e;
         r_.dz_source = "contours";
     } else if (o_.map_level_dz > 0) {
@@ -778,7 +778,7 @@ InferenceResult ContourElevationInference::run() {
         if (o_.mode == InferenceMode::Extended) pass_bc(true, proposals, bad);
         fresh_.clear();
         std::size_t changed = apply(proposals, bad, &r_.by_crossings);
-        if (changed == 0 && o_.mode == InferenceMode::Extended) {
+        if (changed == 0 && o_.mode == InferenceMode::Extended && o_.adjacency) {
             // Slower, local rule only when the crossings give nothing more.
             pass_adjacency(proposals, bad);
             changed = apply(proposals, bad, &r_.by_index);
@@ -797,14 +797,17 @@ InferenceResult infer_contour_elevations(ShapeLayer& contours, const ShapeLayer*
     return ContourElevationInference(contours, points, options, truth).run();
 }
 
-double estimate_contour_interval(const ShapeLayer& contours) {
+double estimate_contour_interval(const ShapeLayer& contours, int index_every) {
     std::set<std::int64_t> levels;  // cm
+    bool only_index = true;
     for (const auto& f : contours.features) {
         bool dep;
         const Kind k = kind_of(f, &dep);
         if (k == Kind::Auxiliary) continue;
         const double z = stored_z(f);
-        if (std::isfinite(z)) levels.insert(std::llround(z * 100));
+        if (!std::isfinite(z)) continue;
+        levels.insert(std::llround(z * 100));
+        if (k != Kind::Index) only_index = false;
     }
     if (levels.size() < 2) return 0;
     std::map<std::int64_t, std::size_t> count;
@@ -813,6 +816,8 @@ double estimate_contour_interval(const ShapeLayer& contours) {
     std::size_t bc = 0;
     for (auto& [d, c] : count)
         if (c > bc) { bc = c; best = d; }
+    // Only index contours carry z: their spacing is index_every intervals.
+    if (only_index && index_every > 1) return double(best) / 100.0 / index_every;
     return double(best) / 100.0;
 }
 

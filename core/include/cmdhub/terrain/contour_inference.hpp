@@ -49,6 +49,13 @@ struct InferenceOptions {
     // apart). Used only when the layer carries kinds. Turn off for data that
     // draws pits with ordinary contours.
     bool rings_enclose_higher_ground = true;
+    // Extended, adjacency: a contour with no contour between it and a
+    // labelled one is on that level or one dz away, which with index
+    // regularity often leaves one level. Off by default: it trusts that no
+    // contour is missing between them, and real sheets omit main contours
+    // (on steep slopes, or in a sheet excerpt); on 02JF711 with main contours
+    // absent it gave wrong labels. The count check of (c) catches that case.
+    bool adjacency = false;
 };
 
 struct InferenceResult {
@@ -89,7 +96,8 @@ InferenceResult infer_contour_elevations(ShapeLayer& contours, const ShapeLayer*
                                          const std::vector<double>* truth = nullptr);
 
 // The most common difference between consecutive distinct levels of main and
-// index contours that carry z, m; 0 when there are fewer than two levels.
-double estimate_contour_interval(const ShapeLayer& contours);
+// index contours that carry z, m (divided by index_every when only index
+// contours carry z); 0 when there are fewer than two levels.
+double estimate_contour_interval(const ShapeLayer& contours, int index_every = 5);
 
 }  // namespace cmd::terrain
