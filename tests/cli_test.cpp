@@ -180,7 +180,8 @@ TEST_F(Cli, MissingPluginListsWhatIsAvailable) {
     EXPECT_NE(r.code, 0);
     EXPECT_TRUE(one_line(r.err)) << r.err;
     EXPECT_NE(r.err.find("no writer plugin named 'shapefile'"), std::string::npos) << r.err;
-    EXPECT_NE(r.err.find("cmd, geojson, raster"), std::string::npos) << r.err;
+    auto avail = r.err.substr(r.err.find("available writers: "));
+    for (const char* w : {"cmd", "geojson", "raster"}) EXPECT_NE(avail.find(w), std::string::npos) << r.err;
     EXPECT_FALSE(fs::exists(t / "o"));
 }
 
