@@ -79,6 +79,16 @@ fs::path scratch() {
     return dir;
 }
 
+// Removes the scratch folder when the test program ends.
+class ScratchCleanup : public ::testing::Environment {
+public:
+    void TearDown() override {
+        std::error_code ec;
+        fs::remove_all(fs::temp_directory_path() / ("dmd_test_" + std::to_string(::getpid())), ec);
+    }
+};
+const auto* const kCleanup = ::testing::AddGlobalTestEnvironment(new ScratchCleanup);
+
 // Runs dmgen (tools/dmgen/dmgen.py); returns its truth JSON.
 nlohmann::json dmgen(const std::string& args, const fs::path& out) {
     const fs::path truth = out.string() + ".json";
@@ -339,6 +349,24 @@ TEST(DmdReal, FirstFifthOf02JF711MatchesLayerHeaderCounts) {
     EXPECT_EQ(layer(ds, "code_4219_polygon").features.size(), 1u);
     EXPECT_EQ(layer(ds, "annotations").features.size(), 23u);  // the 7101 labels (H 7100: 注記 23)
     EXPECT_EQ(ds.meta.crs_epsg, 6670);
+}
+
+// The two real sheets side by side (02JF613's south neighbour is 02JF711,
+// record (c)): one Dataset in zone II; 711's clipped building has no partner
+// in 613's excerpt, so it is still closed along the edge.
+TEST(DmdReal, TwoRealSheetsReadTogether) {
+    cmd::dm::MapStats st;
+    Dataset ds = read({(data_dir() / "02JF711_records1-6878.dm.part").string(),
+                       (data_dir() / "02JF613_head.dm.part").string()},
+                      {}, &st);
+    EXPECT_EQ(ds.meta.crs_epsg, 6670);
+    EXPECT_EQ(layer(ds, "buildings").features.size(), 19u);
+    EXPECT_EQ(st.buildings_closed_on_edge, 1);
+    EXPECT_EQ(st.buildings_joined, 0);
+    EXPECT_EQ(layer(ds, "code_2101").features.size(), 189u + 5u);
+    const auto f = cmd::dm::parse_file((data_dir() / "02JF613_head.dm.part").string());
+    EXPECT_EQ(f.sheets[0].header.neighbours[5], "02JF711");  // S
+    EXPECT_EQ(f.sheets[0].header.sw_x, 9000);                 // = 02JF711's north edge
 }
 
 // ---------------------------------------------------------------------------
