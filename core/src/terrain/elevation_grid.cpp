@@ -177,21 +177,22 @@ struct System {
 
 System build_system(const Samples& s, const GridSpec& spec, const SplineEnergy& e) {
     const std::size_t nx = spec.nx, ny = spec.ny, n = nx * ny;
-    auto id = [&](std::size_t i, std::size_t j) { return static_cast<int>(j * nx + i); };
     // Every term couples nodes at most 2 apart in i and j: accumulate the
     // normal matrix in a 5 x 5 stencil per node, then write it out in
     // compressed form directly (no triplet sort).
     std::vector<double> st(n * 25, 0.0);
-    auto slot = [&](int a, int c) {
-        const int di = (c % int(nx)) - (a % int(nx)), dj = (c / int(nx)) - (a / int(nx));
-        return std::size_t(a) * 25 + std::size_t((dj + 2) * 5 + (di + 2));
-    };
     Eigen::VectorXd rhs = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(n));
+    struct E {
+        std::size_t i, j;
+        double c;
+    };
     // Adds weight * (sum c_k z_k - b)^2 to the energy: its share of the normal equations.
-    auto row = [&](std::initializer_list<std::pair<int, double>> r, double weight, double b = 0) {
-        for (auto& [a, ca] : r) {
-            for (auto& [c, cc] : r) st[slot(a, c)] += weight * ca * cc;
-            if (b != 0) rhs[a] += weight * ca * b;
+    auto row = [&](std::initializer_list<E> r, double weight, double b = 0) {
+        for (const E& p : r) {
+            const std::size_t a = p.j * nx + p.i;
+            double* base = &st[a * 25];
+            for (const E& q : r) base[(q.j + 2 - p.j) * 5 + (q.i + 2 - p.i)] += weight * p.c * q.c;
+            if (b != 0) rhs[static_cast<Eigen::Index>(a)] += weight * p.c * b;
         }
     };
     // dx may differ from dy: differences are scaled to grid units of dx.
@@ -199,32 +200,32 @@ System build_system(const Samples& s, const GridSpec& spec, const SplineEnergy& 
     if (e.curvature > 0) {
         const double w = e.curvature;
         for (std::size_t j = 0; j < ny; ++j)
-            for (std::size_t i = 1; i + 1 < nx; ++i) row({{id(i - 1, j), 1}, {id(i, j), -2}, {id(i + 1, j), 1}}, w);
+            for (std::size_t i = 1; i + 1 < nx; ++i) row({{i - 1, j, 1}, {i, j, -2}, {i + 1, j, 1}}, w);
         for (std::size_t j = 1; j + 1 < ny; ++j)
             for (std::size_t i = 0; i < nx; ++i)
-                row({{id(i, j - 1), ry2}, {id(i, j), -2 * ry2}, {id(i, j + 1), ry2}}, w);
+                row({{i, j - 1, ry2}, {i, j, -2 * ry2}, {i, j + 1, ry2}}, w);
         for (std::size_t j = 0; j + 1 < ny; ++j)
             for (std::size_t i = 0; i + 1 < nx; ++i)
-                row({{id(i, j), ry}, {id(i + 1, j), -ry}, {id(i, j + 1), -ry}, {id(i + 1, j + 1), ry}}, 2 * w);
+                row({{i, j, ry}, {i + 1, j, -ry}, {i, j + 1, -ry}, {i + 1, j + 1, ry}}, 2 * w);
     }
     if (e.gradient > 0) {
         const double w = e.gradient;
         for (std::size_t j = 0; j < ny; ++j)
-            for (std::size_t i = 0; i + 1 < nx; ++i) row({{id(i, j), -1}, {id(i + 1, j), 1}}, w);
+            for (std::size_t i = 0; i + 1 < nx; ++i) row({{i, j, -1}, {i + 1, j, 1}}, w);
         for (std::size_t j = 0; j + 1 < ny; ++j)
-            for (std::size_t i = 0; i < nx; ++i) row({{id(i, j), -ry}, {id(i, j + 1), ry}}, w);
+            for (std::size_t i = 0; i < nx; ++i) row({{i, j, -ry}, {i, j + 1, ry}}, w);
     }
     if (e.edge_tension >= 0) {
         // Smith & Wessel (1990) boundary condition, one-sided differences along the outward normal.
         const double T = e.edge_tension, w = e.edge_weight;
         for (std::size_t j = 0; j < ny; ++j) {
-            row({{id(0, j), (1 - T) + T}, {id(1, j), -2 * (1 - T) - T}, {id(2, j), (1 - T)}}, w);
-            row({{id(nx - 1, j), (1 - T) + T}, {id(nx - 2, j), -2 * (1 - T) - T}, {id(nx - 3, j), (1 - T)}}, w);
+            row({{0, j, (1 - T) + T}, {1, j, -2 * (1 - T) - T}, {2, j, (1 - T)}}, w);
+            row({{nx - 1, j, (1 - T) + T}, {nx - 2, j, -2 * (1 - T) - T}, {nx - 3, j, (1 - T)}}, w);
         }
         for (std::size_t i = 0; i < nx; ++i) {
-            row({{id(i, 0), (1 - T) * ry2 + T * ry}, {id(i, 1), -2 * (1 - T) * ry2 - T * ry}, {id(i, 2), (1 - T) * ry2}}, w);
-            row({{id(i, ny - 1), (1 - T) * ry2 + T * ry}, {id(i, ny - 2), -2 * (1 - T) * ry2 - T * ry},
-                 {id(i, ny - 3), (1 - T) * ry2}}, w);
+            row({{i, 0, (1 - T) * ry2 + T * ry}, {i, 1, -2 * (1 - T) * ry2 - T * ry}, {i, 2, (1 - T) * ry2}}, w);
+            row({{i, ny - 1, (1 - T) * ry2 + T * ry}, {i, ny - 2, -2 * (1 - T) * ry2 - T * ry},
+                 {i, ny - 3, (1 - T) * ry2}}, w);
         }
     }
     // Samples: the bilinear interpolant of the four nodes around each sample
@@ -238,8 +239,8 @@ System build_system(const Samples& s, const GridSpec& spec, const SplineEnergy& 
         const auto i0 = static_cast<std::size_t>(std::clamp(std::floor(fx), 0.0, double(nx - 2)));
         const auto j0 = static_cast<std::size_t>(std::clamp(std::floor(fy), 0.0, double(ny - 2)));
         const double tx = fx - double(i0), ty = fy - double(j0);
-        row({{id(i0, j0), (1 - tx) * (1 - ty)}, {id(i0 + 1, j0), tx * (1 - ty)},
-             {id(i0, j0 + 1), (1 - tx) * ty}, {id(i0 + 1, j0 + 1), tx * ty}},
+        row({{i0, j0, (1 - tx) * (1 - ty)}, {i0 + 1, j0, tx * (1 - ty)},
+             {i0, j0 + 1, (1 - tx) * ty}, {i0 + 1, j0 + 1, tx * ty}},
             w2, s.z[k]);
         ++used;
     }
@@ -307,7 +308,7 @@ Eigen::VectorXd solve_level(const Samples& s, const GridSpec& spec, const Spline
                 tx * ty * c(i0 + 1, j0 + 1);
         }
     Eigen::ConjugateGradient<Eigen::SparseMatrix<double>, Eigen::Lower | Eigen::Upper,
-                             Eigen::IncompleteCholesky<double>> cg;
+                             Eigen::IncompleteCholesky<double, Eigen::Lower, Eigen::NaturalOrdering<int>>> cg;
     // Relative residual; at sample_weight 10 the grid then changes by well under 1 mm.
     cg.setTolerance(1e-8);
     cg.setMaxIterations(4000);
