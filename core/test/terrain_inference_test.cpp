@@ -316,6 +316,8 @@ TEST(ContourElevationInference, IntervalFromLabelledContoursOrMapLevelOrError) {
     EXPECT_EQ(infer_contour_elevations(b2, nullptr, o).dz_source, "map level");
     o.dz = -1;
     EXPECT_THROW(infer_contour_elevations(b2, nullptr, o), OptionError);
+    o.dz = std::nan("");
+    EXPECT_THROW(infer_contour_elevations(b2, nullptr, o), OptionError);
     ShapeLayer empty;
     InferenceOptions o2;
     auto re = infer_contour_elevations(empty, nullptr, o2);

@@ -28,8 +28,10 @@ const char* to_string(InferenceMode);
 
 struct InferenceOptions {
     InferenceMode mode = InferenceMode::Paper;
-    // Main contour interval, m. > 0 overrides; 0 = estimate from contours that
-    // carry z (most common difference), else use map_level_dz.
+    // Main contour interval, m (--dmd.dz). > 0 overrides; 0 = not given:
+    // estimated from contours that carry z (most common difference), else
+    // map_level_dz. Negative or NaN is an OptionError. (A reader that wants
+    // an explicit "--dmd.dz 0" refused checks OptionSet::given itself.)
     double dz = 0;
     // The interval the map level implies (e.g. 2 m at level 2500), given by
     // the reader; 0 when unknown.
