@@ -17,6 +17,7 @@ if ! command -v gmt >/dev/null; then
   exit 0
 fi
 echo "GMT $(gmt --version) surface on the same samples (pixel registration = our cell centres):"
+cd "$work"  # gmt leaves gmt.history in the current folder
 for t in 0 b0.5 b1 0.25 0.35; do
   s=$(date +%s.%N)
   gmt surface "$work/samples.xyz" -R0/2000/0/1500 -I5 -r -T$t -G"$work/g.nc" 2>/dev/null
