@@ -153,7 +153,7 @@ double compare(const std::string& which, const fs::path& run, std::ofstream& csv
                     " max |v| over the second half %.4f m/s = %.4f sqrt(g H)\n",
                     100 * worst, vmax, vmax / std::sqrt(kG * kTankDepth));
     } else if (which == "dambreak") {
-        csv << "T,Z_sim\n";
+        csv << "set,T,Z\n";
         std::vector<std::pair<double, double>> front;
         for (const auto& s : snaps) {
             cmd::ParticleAttributes at;
@@ -163,7 +163,7 @@ double compare(const std::string& which, const fs::path& run, std::ofstream& csv
                 if (p.kind[i] == cmd::kFluid) xmax = std::max(xmax, p.x[i]);
             const double T = at.time * std::sqrt(2 * kG / kDamA), Z = (xmax + 0.5 * at.d0) / kDamA;
             front.push_back({T, Z});
-            csv << T << "," << Z << "\n";
+            csv << "sph," << T << "," << Z << "\n";
         }
         auto err = [&](const std::vector<FrontPoint>& ref, const char* name) {
             double w = 0;
@@ -179,6 +179,12 @@ double compare(const std::string& which, const fs::path& run, std::ofstream& csv
             std::printf("dambreak: worst front error for T in [1, 3] against %s: %.1f %%\n", name, 100 * w);
             return w;
         };
+        auto put = [&](const std::vector<FrontPoint>& ref, const char* set) {
+            for (const auto& r : ref) csv << set << "," << r.T << "," << r.Z << "\n";
+        };
+        put(martin_moyce_front(), "martin_moyce_1952");
+        put(koshizuka_oka_experiment_front(), "koshizuka_oka_1996_experiment");
+        put(koshizuka_oka_mps_front(), "koshizuka_oka_1996_mps");
         worst = err(koshizuka_oka_mps_front(), "Koshizuka & Oka 1996 MPS");
         err(martin_moyce_front(), "Martin & Moyce 1952 experiment");
         err(koshizuka_oka_experiment_front(), "Koshizuka & Oka 1996 experiment");

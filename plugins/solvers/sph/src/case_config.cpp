@@ -37,7 +37,7 @@ void CaseConfig::declare(OptionSet& s) {
     s.add("domain.periodic", "periodic axes, any of x y z", periodic, "");
     s.add("domain.open", "open sides, any of x- x+ y- y+ z- z+: fluid leaving them is removed and counted", open, "");
     s.add("domain.min", "domain box minimum (x y z), m; default: the model's bounds, less d0/2 on periodic axes, less 10 h on others", min, {});
-    s.add("domain.max", "domain box maximum (x y z), m; default: as domain.min", max, {});
+    s.add("domain.max", "domain box maximum (x y z), m; default: the model's bounds, plus d0/2 on periodic axes, plus 10 h on others", max, {});
     s.add_repeatable("boundary.*.velocity", "prescribed velocity of boundary group GROUP ([boundary.GROUP] velocity = vx vy vz), m/s; default 0 0 0", boundary_velocity);
     s.add_repeatable("boundary.*.wall_point", "a point on the wall of boundary group GROUP: turns on Morris et al. (1997) no-slip extrapolation for it, m", boundary_wall_point);
     s.add_repeatable("boundary.*.wall_normal", "the wall's normal, pointing into the fluid (with wall_point); default 0 0 1", boundary_wall_normal);
