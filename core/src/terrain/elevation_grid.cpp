@@ -166,6 +166,11 @@ struct SplineEnergy {
     double gradient = 0;      // weight of sum(z_x^2 + z_y^2)
     double edge_tension = -1; // >= 0: Smith & Wessel edge condition (1-T) z_nn + T z_n = 0 on the edges
     double edge_weight = 1;
+    // Spacing of this level over the finest one (coarse-to-fine). The weights
+    // keep every level a discretisation of the same continuous energy:
+    // int (z'')^2 dA ~ sum (h^2 z'')^2 / h^2 scales as 1/f^2 in grid units,
+    // int |grad z|^2 dA ~ sum (h z')^2 not at all, the samples not at all.
+    double level_scale = 1;
     double sample_weight = 10;
 };
 
@@ -197,8 +202,9 @@ System build_system(const Samples& s, const GridSpec& spec, const SplineEnergy& 
     };
     // dx may differ from dy: differences are scaled to grid units of dx.
     const double ry = spec.dx / spec.dy, ry2 = ry * ry;
+    const double f = e.level_scale;
     if (e.curvature > 0) {
-        const double w = e.curvature;
+        const double w = e.curvature / (f * f);
         for (std::size_t j = 0; j < ny; ++j)
             for (std::size_t i = 1; i + 1 < nx; ++i) row({{i - 1, j, 1}, {i, j, -2}, {i + 1, j, 1}}, w);
         for (std::size_t j = 1; j + 1 < ny; ++j)
@@ -217,15 +223,16 @@ System build_system(const Samples& s, const GridSpec& spec, const SplineEnergy& 
     }
     if (e.edge_tension >= 0) {
         // Smith & Wessel (1990) boundary condition, one-sided differences along the outward normal.
+        // In this level's grid units z_nn carries f^2 and z_n f (physical: (1-T) h^2 z'' + T h z' = 0).
         const double T = e.edge_tension, w = e.edge_weight;
+        const double c2 = (1 - T) / (f * f), c1 = T / f;
         for (std::size_t j = 0; j < ny; ++j) {
-            row({{0, j, (1 - T) + T}, {1, j, -2 * (1 - T) - T}, {2, j, (1 - T)}}, w);
-            row({{nx - 1, j, (1 - T) + T}, {nx - 2, j, -2 * (1 - T) - T}, {nx - 3, j, (1 - T)}}, w);
+            row({{0, j, c2 + c1}, {1, j, -2 * c2 - c1}, {2, j, c2}}, w);
+            row({{nx - 1, j, c2 + c1}, {nx - 2, j, -2 * c2 - c1}, {nx - 3, j, c2}}, w);
         }
         for (std::size_t i = 0; i < nx; ++i) {
-            row({{i, 0, (1 - T) * ry2 + T * ry}, {i, 1, -2 * (1 - T) * ry2 - T * ry}, {i, 2, (1 - T) * ry2}}, w);
-            row({{i, ny - 1, (1 - T) * ry2 + T * ry}, {i, ny - 2, -2 * (1 - T) * ry2 - T * ry},
-                 {i, ny - 3, (1 - T) * ry2}}, w);
+            row({{i, 0, c2 * ry2 + c1 * ry}, {i, 1, -2 * c2 * ry2 - c1 * ry}, {i, 2, c2 * ry2}}, w);
+            row({{i, ny - 1, c2 * ry2 + c1 * ry}, {i, ny - 2, -2 * c2 * ry2 - c1 * ry}, {i, ny - 3, c2 * ry2}}, w);
         }
     }
     // Samples: the bilinear interpolant of the four nodes around each sample
@@ -294,7 +301,9 @@ Eigen::VectorXd solve_level(const Samples& s, const GridSpec& spec, const Spline
     coarse.dy = 2 * spec.dy;
     coarse.nx = (nx + 1) / 2;
     coarse.ny = (ny + 1) / 2;
-    const Eigen::VectorXd zc = solve_level(s, coarse, e, who);
+    SplineEnergy ec = e;
+    ec.level_scale = 2 * e.level_scale;
+    const Eigen::VectorXd zc = solve_level(s, coarse, ec, who);
     Eigen::VectorXd guess(static_cast<Eigen::Index>(nx * ny));
     for (std::size_t j = 0; j < ny; ++j)
         for (std::size_t i = 0; i < nx; ++i) {
@@ -309,8 +318,13 @@ Eigen::VectorXd solve_level(const Samples& s, const GridSpec& spec, const Spline
         }
     Eigen::ConjugateGradient<Eigen::SparseMatrix<double>, Eigen::Lower | Eigen::Upper,
                              Eigen::IncompleteCholesky<double, Eigen::Lower, Eigen::NaturalOrdering<int>>> cg;
-    // Relative residual; at sample_weight 10 the grid then changes by well under 1 mm.
-    cg.setTolerance(1e-8);
+    // Relative residual 1e-7: where samples are dense the grid is then within
+    // 1 mm of the 1e-8 solution (0.004 m RMS against the truth either way on
+    // the benchmark sheet); in large voids (unlabelled contours) it stops
+    // ~0.3 m short of the exact minimiser, no further from the truth, at a
+    // sixth of the time (766 against ~100 iterations). GMT's surface also
+    // stops at a convergence limit.
+    cg.setTolerance(1e-7);
     cg.setMaxIterations(4000);
     cg.compute(sys.A);
     if (debug) std::fprintf(stderr, "level %zux%zu: preconditioner at %.3f s\n", nx, ny, clock.seconds());
