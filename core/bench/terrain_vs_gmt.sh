@@ -19,10 +19,11 @@ fi
 echo "GMT $(gmt --version) surface on the same samples (pixel registration = our cell centres):"
 cd "$work"  # gmt leaves gmt.history in the current folder
 for t in 0 b0.5 b1 0.25 0.35; do
-  s=$(date +%s.%N)
-  gmt surface "$work/samples.xyz" -R0/2000/0/1500 -I5 -r -T$t -G"$work/g.nc" 2>/dev/null
-  e=$(date +%s.%N)
+  # wall and cpu (user + sys) of the whole gmt process, reading and writing included
+  /usr/bin/time -f "%e %U %S" -o "$work/time" \
+    gmt surface "$work/samples.xyz" -R0/2000/0/1500 -I5 -r -T$t -G"$work/g.nc" 2>/dev/null
+  read -r wall user sys < "$work/time"
   gmt grd2xyz "$work/g.nc" > "$work/g.xyz"
   line=$("$fig" --score "gmt surface -T$t" "$work/g.xyz" | tail -1)
-  printf '%s  %.2f s wall\n' "$line" "$(echo "$e - $s" | bc)"
+  printf '%s  %s s wall %.2f s cpu\n' "$line" "$wall" "$(echo "$user + $sys" | bc)"
 done
