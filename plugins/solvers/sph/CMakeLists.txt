@@ -2,7 +2,7 @@
 # benchmark drive it directly; the plugin is a thin wrapper around it.
 add_library(cmd_sph_engine STATIC
   src/case_config.cpp src/cell_list.cpp src/particle_set.cpp src/simulation.cpp src/run.cpp
-  src/validation_models.cpp)
+  src/validation_models.cpp src/probes.cpp)
 target_include_directories(cmd_sph_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(cmd_sph_engine PUBLIC cmdhub_core)
 target_compile_options(cmd_sph_engine PRIVATE -Wall -Wextra)

@@ -42,6 +42,8 @@ void CaseConfig::declare(OptionSet& s) {
     s.add_repeatable("boundary.*.wall_point", "a point on the wall of boundary group GROUP: turns on Morris et al. (1997) no-slip extrapolation for it, m", boundary_wall_point);
     s.add_repeatable("boundary.*.wall_normal", "the wall's normal, pointing into the fluid (with wall_point); default 0 0 1", boundary_wall_normal);
     s.add("restart.from", "checkpoint file (checkpoint.json) to continue from; empty: start from the model", restart_from, "");
+    s.add("probes.file", "CSV of gauge points 'x,y' (one a line, # comments): water depth and depth-mean velocity there go to RUN/probes.csv; empty: none", probes_file, "");
+    s.add("probes.every", "probe interval, s of simulated time; 0: at every snapshot", probes_every, 0.0);
     s.add("parallel.rebalance_ratio", "re-balance when min/max fluid particles per rank falls below this (multi-rank runs, issue 7)", rebalance_ratio, 0.97);
 }
 
@@ -99,6 +101,7 @@ void CaseConfig::finalize() {
     if (!min.empty() && !max.empty())
         for (int a = 0; a < 3; ++a)
             if (!(max[a] > min[a])) bad("domain.max", "must be greater than domain.min on every axis");
+    if (probes_every < 0) bad("probes.every", "must be >= 0");
     if (rebalance_ratio <= 0 || rebalance_ratio > 1) bad("parallel.rebalance_ratio", "must be in (0, 1]");
 
     is_periodic = {false, false, false};

@@ -48,6 +48,9 @@ struct CaseConfig {
     std::string restart_from;
     // [parallel]
     double rebalance_ratio = 0.97;
+    // [probes]
+    std::string probes_file;
+    double probes_every = 0;
 
     void declare(OptionSet& set);
     // Checks values and their combinations; throws OptionError naming the key.

@@ -12,6 +12,8 @@
 #include "cmdhub/error.hpp"
 #include "cmdhub/particle_file.hpp"
 
+#include "probes.hpp"
+
 namespace fs = std::filesystem;
 
 namespace cmd::sph {
@@ -103,6 +105,29 @@ int run_case(const CaseConfig& cfg, const RunPaths& paths, Report& report, int r
     std::int64_t snap_index = static_cast<std::int64_t>(series.size());
     std::string last_checkpoint;
 
+    // Gauges: appended to RUN/probes.csv as the run goes (a log, like the progress lines).
+    std::vector<Probe> probes;
+    std::ofstream probe_out;
+    double last_probe_time = -1;
+    std::int64_t next_probe = restarted ? cp_meta.value("next_probe", std::int64_t{0}) : 0;
+    const double probe_every = cfg.probes_every > 0 ? cfg.probes_every : cfg.output_every;
+    if (!cfg.probes_file.empty()) {
+        probes = read_probes(cfg.probes_file);
+        probe_out.open(out / "probes.csv", restarted ? std::ios::app : std::ios::trunc);
+        if (!probe_out) throw Error((out / "probes.csv").string() + ": cannot write");
+        probe_out.precision(10);
+        if (!restarted) probe_out << "t,probe,x,y,depth,u,v,w\n";
+    }
+    auto write_probes = [&]() {
+        last_probe_time = sim.time();
+        for (std::size_t k = 0; k < probes.size(); ++k) {
+            const auto s = sample_probe(sim.state(), probes[k], sim.d0(), sim.d0());
+            probe_out << sim.time() << "," << k << "," << probes[k].x << "," << probes[k].y << "," << s.depth << ","
+                      << s.vx << "," << s.vy << "," << s.vz << "\n";
+        }
+        probe_out.flush();
+    };
+
     auto attrs = [&]() {
         ParticleAttributes a;
         a.d0 = sim.d0();
@@ -135,6 +160,7 @@ int run_case(const CaseConfig& cfg, const RunPaths& paths, Report& report, int r
         j["removed_boundary"] = sim.removed_boundary();
         j["next_snapshot"] = next_snap;
         j["next_checkpoint"] = next_cp;
+        j["next_probe"] = next_probe;
         j["snapshots"] = nlohmann::json::array();
         for (const auto& s : series) j["snapshots"].push_back({{"time", s.time}, {"file", s.h5_name}, {"n", s.n}});
         {
@@ -156,6 +182,10 @@ int run_case(const CaseConfig& cfg, const RunPaths& paths, Report& report, int r
         return every > 0 && sim.time() >= static_cast<double>(k) * every - 0.5 * dt_est;
     };
     if (!restarted) {
+        if (!probes.empty()) {
+            write_probes();
+            next_probe = 1;
+        }
         write_snapshot();
         if (cfg.output_every > 0) next_snap = 1;
     }
@@ -186,6 +216,10 @@ int run_case(const CaseConfig& cfg, const RunPaths& paths, Report& report, int r
                 ++next_snap;
                 snap_at_end = true;
             }
+            if (!probes.empty() && (probe_every > 0 ? due(probe_every, next_probe) : false)) {
+                write_probes();
+                ++next_probe;
+            }
             if (due(cfg.checkpoint_every, next_cp)) {
                 ++next_cp;
                 write_checkpoint();
@@ -211,6 +245,7 @@ int run_case(const CaseConfig& cfg, const RunPaths& paths, Report& report, int r
                     (last_snapshot.empty() ? std::string("none") : last_snapshot));
     }
     if (!snap_at_end) write_snapshot();
+    if (!probes.empty() && last_probe_time != sim.time()) write_probes();
     // The final checkpoint lists every snapshot, so a continued run extends the series.
     if (cfg.checkpoint_every > 0) write_checkpoint();
 

@@ -189,3 +189,55 @@ TEST(Run, BadCaseValuesNameTheKey) {
     expect_msg({{"fluid.max_speed", "1"}, {"boundary.*.velocity", "2:1 0"}}, "boundary.2.velocity");
     expect_msg({{"fluid.max_speed", "1"}, {"boundary.*.velocity", "top:1 0 0"}}, "boundary.*.velocity");
 }
+
+TEST(Run, ProbesRecordDepthAndVelocityOfTankAtRest) {
+    const fs::path dir = scratch("probes");
+    cmd::sph::TankSpec s;
+    s.d0 = 0.05;
+    s.nx = s.fx = s.fz = 20;  // 1 m of water in a 1 m wide 2D tank
+    s.nz_wall = 22;
+    s.ny = 0;
+    cmd::ParticleAttributes a;
+    a.d0 = s.d0;
+    cmd::write_particle_file(dir / "model.h5", cmd::sph::tank_model(s), a);
+    {
+        std::ofstream f(dir / "gauges.csv");
+        f << "# x, y\n0.5, 0\n\n5.0, 0  # outside the tank: no water\n";
+    }
+    KV keys = {{"sph.dimensions", "2"}, {"fluid.max_speed", "4.43"}, {"time.end", "0.2"},
+               {"time.output_every", "0.1"}, {"probes.file", (dir / "gauges.csv").string()},
+               {"time.progress_every", "1e9"}};
+    cmd::Report r;
+    r.quiet = true;
+    cmd::sph::run_case(sphtest::make_config(keys), {dir / "model.h5", dir / "run", ""}, r, 0);
+    std::ifstream in(dir / "run" / "probes.csv");
+    std::string line;
+    std::getline(in, line);
+    EXPECT_EQ(line, "t,probe,x,y,depth,u,v,w");
+    int rows = 0;
+    while (std::getline(in, line)) {
+        std::vector<double> v = cmd::parse_real_list(line, "probes.csv");
+        ASSERT_EQ(v.size(), 8u) << line;
+        ++rows;
+        if (v[1] == 0) {
+            EXPECT_NEAR(v[4], 1.0, 0.5 * s.d0) << "depth at t = " << v[0];  // analytic: the water is 1 m deep
+            EXPECT_LT(std::abs(v[5]) + std::abs(v[7]), 0.01) << "at rest";
+        } else {
+            EXPECT_EQ(v[4], 0.0) << "no water at x = 5";
+        }
+    }
+    EXPECT_EQ(rows, 6) << "t = 0, 0.1, 0.2 for two probes";
+    // A bad probe file names file and line.
+    {
+        std::ofstream f(dir / "bad.csv");
+        f << "0.5, 0\n0.5\n";
+    }
+    keys.back() = {"probes.file", (dir / "bad.csv").string()};
+    keys.push_back({"time.progress_every", "1e9"});
+    try {
+        cmd::sph::run_case(sphtest::make_config(keys), {dir / "model.h5", dir / "run2", ""}, r, 0);
+        FAIL() << "accepted";
+    } catch (const cmd::Error& e) {
+        EXPECT_NE(std::string(e.what()).find("bad.csv line 2"), std::string::npos) << e.what();
+    }
+}

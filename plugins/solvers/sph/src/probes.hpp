@@ -1,0 +1,31 @@
+#pragma once
+// Gauges ([probes], SPEC 14): water depth and depth-mean velocity at points
+// of the x-y plane, as a tsunami gauge records them.
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "particle_set.hpp"
+
+namespace cmd::sph {
+
+struct Probe {
+    double x, y;
+};
+
+// Reads "x,y" lines (blank lines and # comments skipped). Throws InputError
+// naming the file and line.
+std::vector<Probe> read_probes(const std::filesystem::path& file);
+
+struct ProbeSample {
+    double depth = 0;            // m; 0 when no fluid is over the point
+    double vx = 0, vy = 0, vz = 0;  // mean over the fluid particles of the column
+};
+
+// The column is every particle within `radius` of (x, y) horizontally. Depth:
+// from the top of the highest boundary particle under the column's lowest
+// fluid particle (or the fluid's bottom when there is none) to the top of its
+// highest fluid particle, each particle d0 tall.
+ProbeSample sample_probe(const ParticleSet& p, const Probe& at, double radius, double d0);
+
+}  // namespace cmd::sph
