@@ -110,6 +110,7 @@ TEST(ContourElevationInference, ConeExtendedModeUsesNestingAndHigherNeighbours) 
     InferenceOptions o;
     o.mode = InferenceMode::Extended;
     o.dz = 2;
+    o.rings_enclose_higher_ground = true;  // the cone's rings are all hill rings
     auto r = infer_contour_elevations(c.contours, &c.points, o, &c.truth);
     // Nesting: the summit point lies inside ring 98, which holds no other
     // ring, so that ring is the level just below 100. Then 50 -> 98 upward.
@@ -223,6 +224,7 @@ TEST(ContourElevationInference, ConeWithGapsNeverLabelsWrongly) {
         InferenceOptions o;
         o.mode = mode;
         o.dz = 2;
+        o.rings_enclose_higher_ground = true;  // hill rings
         auto r = infer_contour_elevations(c.contours, &c.points, o, &c.truth);
         EXPECT_EQ(r.wrong, 0u) << to_string(mode);
         EXPECT_GE(r.n, 6u) << to_string(mode);  // 2..10 and 50 at least: 10 -> 2 crosses no gap
@@ -338,6 +340,7 @@ TEST(ContourElevationInference, NestingNeedsTheDepressionConvention) {
     InferenceOptions o;
     o.mode = InferenceMode::Extended;
     o.dz = 2;
+    o.rings_enclose_higher_ground = true;
     // Marked depression_*: the ground inside is lower, so the ring is the level above the point.
     ShapeLayer a = l;
     auto r = infer_contour_elevations(a, &pts, o, &truth);

@@ -48,9 +48,11 @@ struct InferenceOptions {
     int index_every = 5;
     // Extended, nesting: a closed contour that is not marked depression_*
     // encloses higher ground (the map convention; DM codes depressions
-    // apart). Used only when the layer carries kinds. Turn off for data that
-    // draws pits with ordinary contours.
-    bool rings_enclose_higher_ground = true;
+    // apart). Used only when the layer carries kinds. Off by default: dmgen's
+    // full sheet has a small unmarked pit (a ring at 4 m round a 3.22 m spot
+    // height) that it labelled wrongly. Turn on for data known to mark every
+    // depression.
+    bool rings_enclose_higher_ground = false;
     // Extended, adjacency: a contour with no contour between it and a
     // labelled one is on that level or one dz away, which with index
     // regularity often leaves one level. Off by default: it trusts that no
