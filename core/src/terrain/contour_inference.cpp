@@ -510,18 +510,21 @@ void ContourElevationInference::step_a() {
 }
 
 // The closest approach of l_i to the labelled contours on one side, found
-// from l_i's vertices (a point query is much cheaper than a segment one).
-// The pair may miss the exact closest pair by part of a segment; that does
-// not matter for (c), whose count check holds along any segment between them.
+// from l_i's vertices (a point query is much cheaper than a segment one):
+// every 8th vertex first, then every vertex around the best of those. The
+// pair may miss the exact closest pair by part of a segment, or a partner
+// that is nearest only along a few vertices; neither matters for (c), whose
+// count check holds along any segment between two labelled contours.
 bool ContourElevationInference::nearest_labelled(std::uint32_t i, bool lower, std::uint32_t& j, P& pi, P& pj,
                                                  double& d) const {
     const Line& li = lines_[i];
     const double zi = li.z, eps = 1e-6 * dz_;
     double best = std::numeric_limits<double>::infinity();
-    bool found = false;
+    std::size_t best_k = 0;
+    bool found = false, none = false;
     std::vector<SegValue> out;
     const std::size_t nv = li.closed ? li.pts.size() - 1 : li.pts.size();
-    for (std::size_t k = 0; k < nv; ++k) {
+    auto probe = [&](std::size_t k) {
         out.clear();
         const BPoint q(li.pts[k].x, li.pts[k].y);
         lab_.query(bgi::nearest(q, 1) && bgi::satisfies([&](const SegValue& v) {
@@ -529,12 +532,24 @@ bool ContourElevationInference::nearest_labelled(std::uint32_t i, bool lower, st
                        return lower ? z < zi - eps : z > zi + eps;
                    }),
                    std::back_inserter(out));
-        if (out.empty()) return false;  // none in that direction at all
+        if (out.empty()) { none = true; return; }  // none in that direction at all
         const auto& v = out[0];
         const Line& lj = lines_[v.line];
         const P to = closest_on_segment(li.pts[k], lj.pts[v.index], lj.pts[v.index + 1]);
         const double dd = dist2(li.pts[k], to);
-        if (dd < best) { best = dd; j = v.line; pi = li.pts[k]; pj = to; found = true; }
+        if (dd < best) { best = dd; best_k = k; j = v.line; pi = li.pts[k]; pj = to; found = true; }
+    };
+    constexpr std::size_t stride = 8;
+    for (std::size_t k = 0; k < nv && !none; k += stride) probe(k);
+    if (none) return false;
+    if (nv > stride) {
+        const std::size_t c = best_k;
+        for (std::size_t o = 1; o < stride; ++o) {
+            if (c >= o) probe(c - o);
+            else if (li.closed) probe(c + nv - o);
+            if (c + o < nv) probe(c + o);
+            else if (li.closed) probe(c + o - nv);
+        }
     }
     d = std::sqrt(best);
     return found;
