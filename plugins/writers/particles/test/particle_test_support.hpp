@@ -50,11 +50,21 @@ inline cmd::Dataset city(const cmd::GridLayer& z, const cmd::GridLayer& h, const
     return d;
 }
 
-inline fs::path scratch(const std::string& name) {
-    fs::path dir = fs::temp_directory_path() / ("cmd_particles_test_" + std::to_string(::getpid()));
-    fs::create_directories(dir);
-    return dir / name;
+// Files of one test process live in a folder of their own, removed at exit.
+inline fs::path scratch_dir() {
+    return fs::temp_directory_path() / ("cmd_particles_test_" + std::to_string(::getpid()));
 }
+inline fs::path scratch(const std::string& name) {
+    fs::create_directories(scratch_dir());
+    return scratch_dir() / name;
+}
+struct ScratchCleanup {
+    ~ScratchCleanup() {
+        std::error_code ec;
+        fs::remove_all(scratch_dir(), ec);
+    }
+};
+inline ScratchCleanup scratch_cleanup;
 
 struct Run {
     cmd::ParticleData p;
