@@ -58,7 +58,7 @@ def render(job, view):
         made.append(iso)
     title = Text(Text=job["title"])
     t = Show(title, view)
-    t.FontSize = 14
+    t.FontSize = 28
     t.Color = [0, 0, 0]
     t.WindowLocation = "Upper Center"
     made.append(title)

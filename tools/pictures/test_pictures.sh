@@ -146,7 +146,24 @@ EOF
   && cmp -s "$work/pics3/depth_snap_000000.asc" "$work/pics/depth_snap_000000.asc" \
   && pass "--elevation gives the same depths" || fail "--elevation"
 
-# 7. Bad input: one line 'make-pictures: error: ...' on stderr, exit 1.
+# The model (here the t = 0 state, as a model file holds it) as ground source: same depths at t = 0.5.
+"$MP" "$work/run" --model "$work/run/snapshots/snap_000000.h5" --times 0.5 --3d none --output "$work/pics5" --quiet \
+  && cmp -s "$work/pics5/depth_snap_000001.asc" "$work/pics/depth_snap_000001.asc" \
+  && pass "--model gives the same depths" || fail "--model"
+
+# 7. --buildings: the building's outline (columns 30..34 x 10..14 = x 15..17.5,
+# y 5..7.5) from a GeoJSON FeatureCollection is drawn; the depths do not change.
+cat >"$work/buildings.geojson" <<'EOF'
+{"type": "FeatureCollection", "features": [{"type": "Feature", "properties": {"building_id": 7},
+ "geometry": {"type": "Polygon", "coordinates": [[[15, 5], [17.5, 5], [17.5, 7.5], [15, 7.5], [15, 5]]]}}]}
+EOF
+"$MP" "$work/run" --buildings "$work/buildings.geojson" --times 0 --3d none --output "$work/pics4" --quiet \
+  && cmp -s "$work/pics4/depth_snap_000000.asc" "$work/pics/depth_snap_000000.asc" \
+  && ! cmp -s "$work/pics4/depth_snap_000000.png" "$work/pics/depth_snap_000000.png" \
+  && pass "--buildings draws outlines, same depths" || fail "--buildings"
+echo '{"type": "Feature"}' >"$work/notfc.geojson"
+
+# 8. Bad input: one line 'make-pictures: error: ...' on stderr, exit 1.
 bad() {  # name, expected text, args...
   local name=$1 text=$2; shift 2
   "$MP" "$@" >"$work/$name.out" 2>"$work/$name.err"
@@ -166,6 +183,7 @@ mkdir -p "$work/other/snapshots" && $PY -c "import h5py; h5py.File('$work/other/
 bad not_particles "not a cmdhub particle file" "$work/other"
 bad bad_times "--times" "$work/run" --times soon
 bad missing_model "nothere.h5: no such file" "$work/run" --model "$work/nothere.h5"
+bad bad_geojson "not a GeoJSON FeatureCollection" "$work/run" --buildings "$work/notfc.geojson"
 bad bad_option "unrecognized arguments" "$work/run" --colour red
 
 if [ $fails -ne 0 ]; then echo "FAILED: $fails check(s)"; exit 1; fi
