@@ -281,6 +281,14 @@ def make_buildings(args, terrain, town, lattice_x, lattice_y):
             raise GenError("unknown building type %r (known: %s)" % (name, ", ".join(BUILDING_CODES)))
         types.append(name)
         weights.append(float(w) if w else 1.0)
+    type_floors = {}
+    for part in filter(None, (args.type_floors or "").split(",")):
+        name, _, n = part.partition(":")
+        name = name.strip()
+        if name not in BUILDING_CODES or not n.strip().isdigit() or int(n) < 1:
+            raise GenError("--type-floors: %r is not TYPE:FLOORS with a type of %s and FLOORS >= 1"
+                           % (part, ", ".join(BUILDING_CODES)))
+        type_floors[name] = int(n)
     tx0, ty0, tx1, ty1 = town
     placed = []
 
@@ -306,6 +314,8 @@ def make_buildings(args, terrain, town, lattice_x, lattice_y):
             return False
         floors = rng.randint(args.floors[0], args.floors[1])
         t = rng.choices(types, weights)[0]
+        if t in type_floors:  # after both draws, so that the town is the same with or without it
+            floors = type_floors[t]
         placed.append({"ring": ring, "bbox": bb, "type": t, "code": BUILDING_CODES[t], "floors": floors,
                        "height": args.floor_height * floors, "shape": shape})
         for c in cells(bb):
@@ -673,6 +683,9 @@ def main(argv=None):
                     help="types and weights")
     ap.add_argument("--floors", type=int, nargs=2, default=[1, 5], metavar=("MIN", "MAX"),
                     help="floors of each building, uniform in MIN..MAX (truth only: DM has no floors field)")
+    ap.add_argument("--type-floors", default="", metavar="TYPE:N,...",
+                    help="floors by building type, e.g. ordinary:2,solid:3,shed_ordinary:1,shed_solid:1 "
+                         "(overrides --floors for the types named; truth only)")
     ap.add_argument("--floor-height", type=float, default=3.0, help="m per floor, for the truth's building height")
     ap.add_argument("--town", type=float, nargs=4, metavar=("X0", "Y0", "X1", "Y1"),
                     help="box (east, north, m) holding the town; the same box and seed on adjacent sheets give one town")

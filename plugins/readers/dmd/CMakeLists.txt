@@ -1,7 +1,7 @@
 # The DM reader (issue 3). The record parser and the mapping to CMD live in
 # a static library so that the tests, the benchmark and the fuzz target use
 # exactly the code the plugin runs.
-add_library(cmd_dmd_impl STATIC dm_format.cpp dm_dataset.cpp)
+add_library(cmd_dmd_impl STATIC dm_format.cpp dm_dataset.cpp dm_terrain.cpp)
 target_link_libraries(cmd_dmd_impl PUBLIC cmdhub_core)
 target_include_directories(cmd_dmd_impl PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 set_target_properties(cmd_dmd_impl PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)

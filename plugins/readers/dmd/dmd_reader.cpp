@@ -1,6 +1,8 @@
 // The `dmd` reader plugin: DM sheets (数値地形図データ, 公共測量) into the
 // Common Modeling Data (SPEC 5). Record parsing in dm_format.cpp, mapping to
 // CMD layers and the joins across sheet edges in dm_dataset.cpp.
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -10,6 +12,7 @@
 #include "cmdhub/plugin.hpp"
 #include "dm_dataset.hpp"
 #include "dm_format.hpp"
+#include "dm_terrain.hpp"
 
 namespace {
 
@@ -37,6 +40,38 @@ public:
         o.add("outside-tolerance", "distance (m) a vertex may lie outside its sheet before the sheet is refused "
                                    "as corrupt",
               outside_tolerance_, 1.0);
+        // Issue 4: contour inference (SPEC 6), elevation grid (SPEC 7), building grids (SPEC 8).
+        o.add("inference", "contour elevation inference on every contour without z: paper (the paper's steps "
+                           "(a)-(c), iterated, with the consistency guard), extended (also higher neighbours and "
+                           "closed-ring nesting), none",
+              inference_, "paper");
+        o.add("dz", "main contour interval, m; 0 estimates it from contours that carry z (most common "
+                    "difference), else from the map level (1000: 1 m, 2500: 2 m, 5000: 5 m)",
+              dz_, 0.0);
+        o.add("grid-method", "elevation gridder: tension (Smith & Wessel splines in tension, no overshoot at sheet "
+                             "edges), mincurv (Briggs minimum curvature), nearest (nearest sample + 3x3 mean, the "
+                             "paper's)",
+              grid_method_, "tension");
+        o.add("grid-spacing", "cell size of the elevation and building grids, m; 0 or none: no grids", grid_spacing_,
+              "5");
+        o.add("tension", "tension factor T in [0, 1] of --dmd.grid-method tension", tension_, 0.35);
+        o.add("tension-edges-only", "tension only through the edge condition, minimum curvature inside (the "
+                                    "default: as accurate as mincurv inside, no overshoot at edges without data); "
+                                    "false: tension everywhere",
+              tension_edges_only_, true);
+        o.add("extent", "grid extent xmin,ymin,xmax,ymax (m, x east, y north); default: the sheets' extent",
+              extent_, "");
+        o.add("floor-height", "m per floor: height of a building with floors; the default type heights are "
+                              "floors of it (ordinary 2, solid 3, sheds 1)",
+              floor_height_, 3.0);
+        o.add("type-heights", "building height by type where the data has neither height nor floors: a file of "
+                              "'type = height' lines, or inline 'ordinary=6,solid=12'; replaces the entries it names",
+              type_heights_, "");
+        o.add("sheds", "wall-less buildings (shed_ordinary, shed_solid): solid (drawn as blocks) or skip", sheds_,
+              "solid");
+        o.add_repeatable("truth", "a dmgen ground-truth JSON file: count wrong contour labels and the grid's "
+                                  "RMS/max error against its analytic terrain (repeatable, one per sheet)",
+                         truth_);
     }
 
 private:
@@ -70,6 +105,7 @@ private:
             throw cmd::OptionError("dmd: option outside-tolerance: must be >= 0 m");
         if (!(arc_step_ > 0 && arc_step_ <= 90))
             throw cmd::OptionError("dmd: option arc-step: must be in (0, 90] degrees");
+        const cmd::dm::TerrainOptions to = terrain_options();
         mo.ignore_contour_z = ignore_contour_z_;
         mo.join_tolerance = join_tolerance_;
         mo.arc_step_deg = arc_step_;
@@ -88,14 +124,18 @@ private:
         cmd::Dataset ds = cmd::dm::to_dataset(files, mo, st);
         const double total_s = clock.seconds();
 
-        // Issue 4 hook: contour elevation inference (SPEC 6) and the grids
-        // (SPEC 7) take the finished Dataset `ds` here, before provenance and
-        // report are filled in below.
+        // Issue 4: contour elevation inference (SPEC 6) and the grids (SPEC 7, 8).
+        cmd::Stopwatch terrain_clock;
+        cmd::dm::TerrainResult terrain = cmd::dm::apply_terrain(ds, files, mo, to);
+        const double terrain_s = terrain_clock.seconds();
 
         std::ostringstream optline;
         optline << "ignore-contour-z=" << (ignore_contour_z_ ? "true" : "false") << "; datum=" << datum_
                 << "; zone=" << zone_ << "; join-tolerance=" << join_tolerance_ << "; arc-step=" << arc_step_
-                << "; outside-tolerance=" << outside_tolerance_;
+                << "; outside-tolerance=" << outside_tolerance_ << "; inference=" << inference_ << "; dz=" << dz_
+                << "; grid-method=" << grid_method_ << "; grid-spacing=" << grid_spacing_ << "; tension=" << tension_
+                << "; tension-edges-only=" << (tension_edges_only_ ? "true" : "false") << "; extent=" << extent_
+                << "; floor-height=" << floor_height_ << "; type-heights=" << type_heights_ << "; sheds=" << sheds_;
         std::string sheet_ids;
         nlohmann::json jfiles = nlohmann::json::array();
         for (const auto& f : files) {
@@ -166,6 +206,10 @@ private:
         for (const auto& [name, layer] : ds.shapes) j["layers"][name] = layer.features.size();
         j["parse_seconds"] = parse_s;
         j["seconds"] = total_s;
+        j["inference"] = terrain.inference;
+        j["grid"] = terrain.grid;
+        for (auto& [k, v] : terrain.buildings.items()) j["buildings"][k] = v;
+        j["terrain_seconds"] = terrain_s;
 
         char line[256];
         std::snprintf(line, sizeof line, "dmd: %zu file(s), sheets %s, %lld records, %lld elements in %.3f s; EPSG:%d",
@@ -193,7 +237,89 @@ private:
         }
         if (ds.meta.crs_epsg == 0)
             ctx.report.say("dmd: warning: no plane rectangular zone in the sheet id; CRS unknown (give --dmd.zone)");
+        for (const auto& l : terrain.lines) ctx.report.say(l);
         return ds;
+    }
+
+    // The issue-4 options, checked before any sheet is read: a bad value is one line.
+    cmd::dm::TerrainOptions terrain_options() const {
+        cmd::dm::TerrainOptions t;
+        if (inference_ != "paper" && inference_ != "extended" && inference_ != "none")
+            throw cmd::OptionError("dmd: option inference: '" + inference_ + "' is not paper, extended or none");
+        t.inference = inference_;
+        if (!(dz_ >= 0) || !std::isfinite(dz_))
+            throw cmd::OptionError("dmd: option dz: must be a positive number of metres (or 0 to estimate it)");
+        t.dz = dz_;
+        if (grid_method_ != "nearest" && grid_method_ != "mincurv" && grid_method_ != "tension")
+            throw cmd::OptionError("dmd: option grid-method: '" + grid_method_ +
+                                   "' is not nearest, mincurv or tension");
+        t.grid_method = grid_method_;
+        if (grid_spacing_ == "none") {
+            t.grid_spacing = 0;
+        } else {
+            t.grid_spacing = cmd::parse_real(grid_spacing_, "dmd: option grid-spacing");
+            if (!(t.grid_spacing >= 0) || !std::isfinite(t.grid_spacing))
+                throw cmd::OptionError("dmd: option grid-spacing: must be > 0 m, or 0 / none for no grids");
+        }
+        if (!(tension_ >= 0 && tension_ <= 1))
+            throw cmd::OptionError("dmd: option tension: must be in [0, 1]");
+        t.tension = tension_;
+        t.tension_edges_only = tension_edges_only_;
+        if (!extent_.empty()) {
+            const auto v = cmd::parse_real_list(extent_, "dmd: option extent");
+            if (v.size() != 4)
+                throw cmd::OptionError("dmd: option extent: '" + extent_ + "' is not xmin,ymin,xmax,ymax");
+            if (!(v[2] > v[0] && v[3] > v[1]))
+                throw cmd::OptionError("dmd: option extent: '" + extent_ + "' needs xmax > xmin and ymax > ymin");
+            t.extent = cmd::terrain::Extent{v[0], v[1], v[2], v[3]};
+            if (t.grid_spacing > 0 && (v[2] - v[0]) / t.grid_spacing * (v[3] - v[1]) / t.grid_spacing > 1e9)
+                throw cmd::OptionError("dmd: option extent: more than 10^9 cells at grid-spacing " + grid_spacing_);
+        }
+        if (!(floor_height_ > 0) || !std::isfinite(floor_height_))
+            throw cmd::OptionError("dmd: option floor-height: must be > 0 m");
+        t.buildings.floor_height = floor_height_;
+        // Default type heights in floors (2, 3, 1 storeys: 6, 9, 3 m at 3 m, the core's table).
+        t.buildings.type_height = {{"ordinary", 2 * floor_height_},
+                                   {"solid", 3 * floor_height_},
+                                   {"shed_ordinary", floor_height_},
+                                   {"shed_solid", floor_height_}};
+        t.buildings.unknown_type_height = 2 * floor_height_;
+        if (!type_heights_.empty()) {
+            std::error_code ec;
+            try {
+                if (std::filesystem::is_regular_file(type_heights_, ec)) {
+                    cmd::terrain::read_type_height_table(type_heights_, t.buildings);
+                } else if (type_heights_.find('=') != std::string::npos) {
+                    std::string text = type_heights_;
+                    std::replace(text.begin(), text.end(), ',', '\n');
+                    std::replace(text.begin(), text.end(), ';', '\n');
+                    cmd::terrain::parse_type_height_table(text, "--dmd.type-heights", t.buildings);
+                } else {
+                    throw cmd::OptionError("'" + type_heights_ + "' is neither a file nor 'type=height,...'");
+                }
+            } catch (const cmd::Error& e) {
+                throw cmd::OptionError(std::string("dmd: option type-heights: ") + e.what());
+            }
+        }
+        if (sheds_ != "solid" && sheds_ != "skip")
+            throw cmd::OptionError("dmd: option sheds: '" + sheds_ + "' is not solid or skip");
+        t.buildings.sheds = cmd::terrain::shed_mode_from_string(sheds_);
+        for (const auto& p : truth_) {
+            std::ifstream in(p);
+            if (!in) throw cmd::OptionError("dmd: option truth: cannot open " + p);
+            try {
+                auto j = nlohmann::json::parse(in);
+                if (!j.contains("terrain") || !j.contains("contours") || !j.contains("sheet") ||
+                    !j.contains("buildings"))
+                    throw cmd::OptionError("dmd: option truth: " + p + " is not a dmgen truth file");
+                (void)cmd::dm::dmgen_terrain(j);  // every key the terrain needs is there
+                t.truths.push_back(std::move(j));
+            } catch (const nlohmann::json::exception& e) {
+                throw cmd::OptionError("dmd: option truth: " + p + ": not a dmgen truth file (" + e.what() + ")");
+            }
+            t.truth_paths.push_back(p);
+        }
+        return t;
     }
 
     bool ignore_contour_z_ = false;
@@ -202,6 +328,10 @@ private:
     double join_tolerance_ = 0.01;
     double arc_step_ = 5.0;
     double outside_tolerance_ = 1.0;
+    std::string inference_, grid_method_, grid_spacing_, extent_, type_heights_, sheds_;
+    double dz_ = 0, tension_ = 0.35, floor_height_ = 3.0;
+    bool tension_edges_only_ = true;
+    std::vector<std::string> truth_;
 };
 
 }  // namespace

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -763,6 +764,7 @@ TEST(DmdPlugin, LoadsAndReportsThroughTheRegistry) {
     cmd::OptionSet os("dmd");
     reader->declare_options(os);
     os.set("datum", "JGD2000");
+    os.set("grid-spacing", "50");  // coarse: the grids are tested in DmdTerrain
     cmd::Report report;
     report.quiet = true;
     cmd::Context ctx{report};
@@ -777,6 +779,13 @@ TEST(DmdPlugin, LoadsAndReportsThroughTheRegistry) {
     EXPECT_EQ(j["records"].get<int>(), 6878);
     EXPECT_EQ(j["buildings"]["polygons"].get<int>(), 19);
     EXPECT_EQ(j["layers"]["contours"].get<int>(), 337);
+    // Every contour carries its stored z: nothing to infer; the grids are made.
+    EXPECT_EQ(j["inference"]["N0"].get<int>(), 0);
+    EXPECT_EQ(j["inference"]["mode"].get<std::string>(), "paper");
+    EXPECT_TRUE(j["grid"]["made"].get<bool>());
+    EXPECT_EQ(ds.grids.at("elevation").spec.nx, 40u);
+    EXPECT_EQ(ds.grids.at("building_height").spec.ny, 30u);
+    EXPECT_EQ(j["buildings"]["buildings"].get<int>(), 19);
 
     cmd::OptionSet bad("dmd");
     auto r2 = reg.reader("dmd");
@@ -817,7 +826,7 @@ TEST(DmdCli, ToGeojsonReadByOgrinfoWithTheCrs) {
     const fs::path report = scratch() / "gj711.json";
     auto r = sh(cmdconvert() + " --from dmd --to geojson --input " +
                 (data_dir() / "02JF711_records1-6878.dm.part").string() + " --output " + out.string() +
-                " --report " + report.string());
+                " --report " + report.string() + " --dmd.grid-spacing none");
     ASSERT_EQ(r.code, 0) << r.err;
     EXPECT_NE(r.out.find("dmd: buildings 19"), std::string::npos) << r.out;
     auto b = sh("ogrinfo -ro -so -al " + (out / "buildings.geojson").string());
@@ -841,7 +850,7 @@ TEST(DmdCli, ToGeojsonReadByOgrinfoWithTheCrs) {
     const fs::path out2 = scratch() / "gj711_2000";
     r = sh(cmdconvert() + " --from dmd --to geojson --input " +
            (data_dir() / "02JF711_records1-6878.dm.part").string() + " --output " + out2.string() +
-           " --dmd.datum JGD2000 --dmd.ignore-contour-z");
+           " --dmd.datum JGD2000 --dmd.ignore-contour-z --dmd.inference none --dmd.grid-spacing none");
     ASSERT_EQ(r.code, 0) << r.err;
     auto c2 = sh("ogrinfo -ro -so -al " + (out2 / "contours.geojson").string());
     EXPECT_NE(c2.out.find("JGD2000 / Japan Plane Rectangular CS II"), std::string::npos) << c2.out;
@@ -860,7 +869,8 @@ TEST(DmdCli, FolderOfSheetsToCmdFile) {
     fs::remove(dir / "09LD013.dm.json");
     fs::remove(dir / "09LD014.dm.json");
     const fs::path out = scratch() / "town.h5";
-    auto r = sh(cmdconvert() + " --from dmd --to cmd --input " + dir.string() + " --output " + out.string());
+    auto r = sh(cmdconvert() + " --from dmd --to cmd --input " + dir.string() + " --output " + out.string() +
+                " --dmd.grid-spacing 25");
     ASSERT_EQ(r.code, 0) << r.err;
     EXPECT_NE(r.out.find("sheets 09LD013,09LD014"), std::string::npos) << r.out;
     std::set<int> ids;
@@ -869,6 +879,11 @@ TEST(DmdCli, FolderOfSheetsToCmdFile) {
     // The CMD file holds one polygon per building of the town, ids unique, zone IX.
     const Dataset back = cmd::read_cmd_file(out);
     EXPECT_EQ(back.meta.crs_epsg, 6677);
+    // One grid over both sheets (4 x 1.5 km at 25 m), kept by the CMD file.
+    ASSERT_TRUE(back.grids.count("elevation"));
+    EXPECT_EQ(back.grids.at("elevation").spec.nx, 160u);
+    EXPECT_EQ(back.grids.at("elevation").spec.ny, 60u);
+    EXPECT_TRUE(back.grids.count("building_height"));
     const auto& bl = layer(back, "buildings");
     EXPECT_EQ(bl.features.size(), ids.size());
     std::set<std::int64_t> got;
@@ -892,4 +907,381 @@ TEST(DmdCli, BadSheetGivesOneLineAndNoOutput) {
     EXPECT_NE(r.err.find("bad_outside.dm: record 12: "), std::string::npos) << r.err;
     EXPECT_NE(r.err.find("lies outside the sheet"), std::string::npos) << r.err;
     EXPECT_FALSE(fs::exists(out));
+}
+
+// ---------------------------------------------------------------------------
+// Issue 4: contour inference, elevation grid and building grids in the reader.
+// Truth: dmgen's ground-truth JSON (true z per contour record, the analytic
+// terrain, building rings and heights) and the z stored in real sheets.
+
+namespace {
+
+// The reader through the registry with --dmd.* options, as cmdconvert runs it.
+Dataset read_with(const std::vector<fs::path>& inputs, const std::vector<std::pair<std::string, std::string>>& opts,
+                  nlohmann::json* report_out = nullptr) {
+    cmd::PluginRegistry reg(cmd::PluginRegistry::default_search_path({}));
+    auto reader = reg.reader("dmd");
+    cmd::OptionSet os("dmd");
+    reader->declare_options(os);
+    for (const auto& [k, v] : opts) os.set(k, v);
+    cmd::Report report;
+    report.quiet = true;
+    cmd::Context ctx{report};
+    Dataset ds = reader->read(inputs, ctx);
+    if (report_out) *report_out = report.json;
+    return ds;
+}
+
+// dmgen.py's Terrain.z, written again from the truth file's formula.
+double truth_z(const nlohmann::json& t, double x, double y) {
+    const auto& p = t["terrain"];
+    const double u = x - p["x_ref"].get<double>(), v = y - p["y_ref"].get<double>();
+    double z = p["z0"].get<double>() + p["slope_east"].get<double>() * u + p["slope_north"].get<double>() * v;
+    for (const auto& h : p["hills"]) {
+        const double dx = u - h["hx"].get<double>(), dy = v - h["hy"].get<double>(), s = h["s"].get<double>();
+        if (dx * dx + dy * dy < 50 * s * s) z += h["A"].get<double>() * std::exp(-(dx * dx + dy * dy) / (2 * s * s));
+    }
+    return z;
+}
+
+// Even-odd crossing test, independent of the core's.
+bool inside_ring(const nlohmann::json& ring, double x, double y) {
+    bool in = false;
+    const std::size_t n = ring.size();
+    for (std::size_t i = 0, j = n - 1; i < n; j = i++) {
+        const double xi = ring[i][0], yi = ring[i][1], xj = ring[j][0], yj = ring[j][1];
+        if ((yi > y) != (yj > y) && x < (xj - xi) * (y - yi) / (yj - yi) + xi) in = !in;
+    }
+    return in;
+}
+
+// An ESRI ASCII grid as the raster writer writes it.
+struct Asc {
+    std::size_t ncols = 0, nrows = 0;
+    double xll = 0, yll = 0, cell = 0, nodata = -9999;
+    std::vector<double> v;  // row-major from the north
+};
+Asc read_asc(const fs::path& p) {
+    std::ifstream in(p);
+    Asc a;
+    std::string key;
+    for (int k = 0; k < 6; ++k) {
+        in >> key;
+        for (auto& c : key) c = char(std::tolower(static_cast<unsigned char>(c)));
+        if (key == "ncols") in >> a.ncols;
+        else if (key == "nrows") in >> a.nrows;
+        else if (key == "xllcorner" || key == "xllcenter") in >> a.xll;
+        else if (key == "yllcorner" || key == "yllcenter") in >> a.yll;
+        else if (key == "cellsize") in >> a.cell;
+        else if (key == "nodata_value") in >> a.nodata;
+    }
+    a.v.resize(a.ncols * a.nrows);
+    for (auto& x : a.v) in >> x;
+    return a;
+}
+
+}  // namespace
+
+// Generated sheets without contour z (the paper's tiles): zero wrong labels
+// in both modes, R above a stated bound, extended labels at least as many.
+TEST(DmdTerrain, GeneratedSheetsWithoutZLabelledRightInBothModes) {
+    struct Case {
+        std::string args;
+        double min_r_paper;
+    };
+    const std::vector<Case> cases = {
+        // Bounds: the default sheet (one 30 m hill) labels most contours; a second
+        // hill and a hollow leave contours that no point and no clean segment reach.
+        {"--sheet 09LD013 --no-contour-z --seed 21", 70.0},
+        {"--sheet 09LD013 --no-contour-z --seed 22 --hill 600 500 40 200 --hill 1500 900 -15 150 --spot-heights 20",
+         40.0},
+    };
+    int k = 0;
+    for (const auto& c : cases) {
+        const fs::path p = scratch() / ("inf" + std::to_string(k++) + ".dm");
+        const auto truth = dmgen(c.args, p);
+        ASSERT_FALSE(truth["contour_z_written"].get<bool>());
+        std::size_t n_paper = 0;
+        for (const std::string mode : {"paper", "extended"}) {
+            nlohmann::json rep;
+            Dataset ds = read_with({p}, {{"inference", mode}, {"grid-spacing", "none"}, {"truth", p.string() + ".json"}},
+                                   &rep);
+            const auto& j = rep["dmd"]["inference"];
+            SCOPED_TRACE(c.args + " " + mode + ": " + j.dump());
+            EXPECT_EQ(j["wrong_labels"].get<int>(), 0);
+            EXPECT_EQ(j["truth_contours"].get<std::size_t>(), truth["contours"].size());
+            EXPECT_GT(j["N"].get<std::size_t>(), 0u);
+            EXPECT_GT(j["R_percent"].get<double>(), c.min_r_paper);
+            EXPECT_EQ(j["dz"].get<double>(), 2.0);  // map level 2500, no contour carries z
+            EXPECT_EQ(j["dz_source"].get<std::string>(), "map level");
+            std::cout << "[ figures  ] " << mode << " N0 " << j["N0"] << " N " << j["N"] << " R "
+                      << j["R_percent"] << " % wrong " << j["wrong_labels"] << "\n";
+            // Independently of the report: every inferred z is the truth's for its record.
+            std::map<std::int64_t, double> tz;
+            for (const auto& e : truth["contours"]) tz[e["record"].get<std::int64_t>()] = e["z"].get<double>();
+            std::size_t inferred = 0;
+            for (const auto& f : layer(ds, "contours").features) {
+                if (f.get_text("z_source") != std::optional<std::string>("inferred")) continue;
+                ++inferred;
+                ASSERT_TRUE(f.get_real("z"));
+                EXPECT_EQ(*f.get_real("z"), tz.at(*f.get_int("record"))) << "record " << *f.get_int("record");
+            }
+            EXPECT_GT(inferred, 0u);
+            if (mode == "paper") n_paper = j["N"].get<std::size_t>();
+            else EXPECT_GE(j["N"].get<std::size_t>(), n_paper);
+        }
+    }
+}
+
+// Real records read with their stored z hidden: zero wrong labels; R reported.
+TEST(DmdTerrain, RealExcerptsWithStoredZHiddenGiveNoWrongLabel) {
+    const fs::path p613 = scratch() / "real613.dm";
+    {
+        auto head = records_of(slurp(data_dir() / "02JF613_head.dm.part"));
+        head.resize(9);
+        std::ofstream(p613, std::ios::binary)
+            << join_records(head) + slurp(data_dir() / "02JF613_layer7300_slice.dm.part") +
+                   slurp(data_dir() / "02JF613_contours7102_slice.dm.part");
+    }
+    struct Case {
+        fs::path file;
+        std::string dz;
+    };
+    for (const auto& c : {Case{data_dir() / "02JF711_records1-6878.dm.part", "0"},
+                          Case{data_dir() / "02JF711_records1-6878.dm.part", "2"}, Case{p613, "0"}, Case{p613, "2"}}) {
+        for (const std::string mode : {"paper", "extended"}) {
+            nlohmann::json rep;
+            Dataset ds = read_with({c.file},
+                                   {{"ignore-contour-z", "true"}, {"inference", mode}, {"dz", c.dz}, {"grid-spacing", "none"}},
+                                   &rep);
+            const auto& j = rep["dmd"]["inference"];
+            SCOPED_TRACE(c.file.filename().string() + " dz " + c.dz + " " + mode + ": " + j.dump());
+            EXPECT_EQ(j["truth_source"].get<std::string>(), "stored z (--dmd.ignore-contour-z)");
+            // Every contour with a stored 属性数値 is compared (truth wired through).
+            std::size_t stored = 0;
+            for (const auto& f : layer(ds, "contours").features) stored += f.get_int("attr_value").value_or(0) != 0;
+            EXPECT_GT(stored, 0u);
+            EXPECT_EQ(j["truth_contours"].get<std::size_t>(), stored);
+            EXPECT_EQ(j["wrong_labels"].get<int>(), 0);
+            EXPECT_EQ(j["N0"].get<std::size_t>(), j["contours"].get<std::size_t>());
+            std::cout << "[ figures  ] " << c.file.filename().string() << " dz " << j["dz"] << " (" << j["dz_source"]
+                      << ") " << mode << ": N0 " << j["N0"] << " N " << j["N"] << " R " << j["R_percent"]
+                      << " % wrong " << j["wrong_labels"] << " of " << j["truth_compared"] << "\n";
+            // Against the stored numbers themselves (attr_value x 1 mm, DM-FORMAT 2.4).
+            for (const auto& f : layer(ds, "contours").features)
+                if (f.get_text("z_source") == std::optional<std::string>("inferred"))
+                    EXPECT_NEAR(*f.get_real("z"), double(*f.get_int("attr_value")) * 0.001, 1e-9);
+        }
+    }
+}
+
+// End to end: --to raster gives elevation.asc that gdalinfo reads with the
+// sheet's CRS, and its RMS error against the analytic terrain is below
+// 0.145 m (issue 4: GMT surface's 0.145 m with tension at the edges; ours must
+// be at least as accurate); --to geojson shows the inferred z of a sheet
+// without contour z.
+TEST(DmdTerrain, RasterAndGeojsonEndToEnd) {
+    if (cmdconvert().empty() || !fs::exists(cmdconvert())) GTEST_SKIP() << "cmdconvert not built";
+    const fs::path p = scratch() / "e2e.dm";
+    // 800 x 600 m, all land (the sea below every contour), contours every 2 m.
+    const std::string terrain = "--sheet 09LD013 --size 600 800 --seed 31 --sea-level -100 --z0 10 "
+                                "--hill 400 300 25 150 --spot-heights 6";
+    const auto truth = dmgen(terrain, p);
+    const fs::path pn = scratch() / "e2e_noz.dm";
+    dmgen(terrain + " --no-contour-z", pn);
+    const fs::path out = scratch() / "e2e_raster", rep = scratch() / "e2e.json";
+    auto r = sh(cmdconvert() + " --from dmd --to raster --input " + p.string() + " --output " + out.string() +
+                " --dmd.truth " + p.string() + ".json --report " + rep.string());
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_NE(r.out.find("dmd: contour inference: N0 0, N 0"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("dmd: elevation grid 160 x 120 at 5 m, tension"), std::string::npos) << r.out;
+    auto g = sh("gdalinfo " + (out / "elevation.asc").string());
+    ASSERT_EQ(g.code, 0) << g.err;
+    EXPECT_NE(g.out.find("Size is 160, 120"), std::string::npos) << g.out;
+    EXPECT_NE(g.out.find("JGD2011 / Japan Plane Rectangular CS IX"), std::string::npos) << g.out;
+    EXPECT_TRUE(fs::exists(out / "building_height.asc"));
+    EXPECT_TRUE(fs::exists(out / "building_height.prj"));
+    // RMS and max over every cell centre, from the file and the truth's formula.
+    const Asc a = read_asc(out / "elevation.asc");
+    ASSERT_EQ(a.ncols, 160u);
+    ASSERT_EQ(a.nrows, 120u);
+    EXPECT_DOUBLE_EQ(a.xll, truth["sheet"]["west"].get<double>());
+    EXPECT_DOUBLE_EQ(a.yll, truth["sheet"]["south"].get<double>());
+    double s2 = 0, mx = 0;
+    for (std::size_t row = 0; row < a.nrows; ++row)
+        for (std::size_t col = 0; col < a.ncols; ++col) {
+            const double x = a.xll + (double(col) + 0.5) * a.cell, y = a.yll + (double(a.nrows - 1 - row) + 0.5) * a.cell;
+            const double e = a.v[row * a.ncols + col] - truth_z(truth, x, y);
+            s2 += e * e;
+            mx = std::max(mx, std::abs(e));
+        }
+    const double rms = std::sqrt(s2 / double(a.v.size()));
+    std::cout << "[ figures  ] elevation.asc vs analytic terrain: RMS " << rms << " m, max " << mx << " m\n";
+    EXPECT_LT(rms, 0.145);
+    EXPECT_LT(mx, 2.8);  // GMT's worst error there
+    std::ifstream rin(rep);
+    const auto j0 = nlohmann::json::parse(rin);
+    EXPECT_NEAR(j0["dmd"]["grid"]["error"]["rms_all"].get<double>(), rms, 0.01);  // float storage in the file
+
+    const fs::path gj = scratch() / "e2e_geojson", rep2 = scratch() / "e2e_noz.json";
+    r = sh(cmdconvert() + " --from dmd --to geojson --input " + pn.string() + " --output " + gj.string() +
+           " --dmd.grid-spacing none --dmd.truth " + pn.string() + ".json --report " + rep2.string());
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_NE(r.out.find("wrong labels 0 of "), std::string::npos) << r.out;
+    std::ifstream rin2(rep2);
+    const auto j = nlohmann::json::parse(rin2);
+    EXPECT_EQ(j["dmd"]["inference"]["wrong_labels"].get<int>(), 0);
+    ASSERT_EQ(r.code, 0) << r.err;
+    auto c = sh("ogrinfo -ro -q -dialect SQLite -sql \"SELECT COUNT(*) AS n FROM contours WHERE z_source = "
+                "'inferred' AND z IS NOT NULL\" " + (gj / "contours.geojson").string());
+    ASSERT_EQ(c.code, 0) << c.err;
+    const auto at = c.out.find("n (Integer) = ");
+    ASSERT_NE(at, std::string::npos) << c.out;
+    const int n_inferred = std::stoi(c.out.substr(at + 14));
+    EXPECT_EQ(n_inferred, j["dmd"]["layers"]["contours"].get<int>() -
+                              [&] {
+                                  int unl = 0;
+                                  auto u = sh("ogrinfo -ro -q -dialect SQLite -sql \"SELECT COUNT(*) AS n FROM contours "
+                                              "WHERE z IS NULL\" " + (gj / "contours.geojson").string());
+                                  const auto k = u.out.find("n (Integer) = ");
+                                  if (k != std::string::npos) unl = std::stoi(u.out.substr(k + 14));
+                                  return unl;
+                              }());
+    EXPECT_GT(n_inferred, 0);
+    auto s = sh("ogrinfo -ro -so -al " + (gj / "contours.geojson").string());
+    EXPECT_NE(s.out.find("z_source: String"), std::string::npos) << s.out;
+    EXPECT_NE(s.out.find("z: Real"), std::string::npos) << s.out;
+}
+
+// building_height at cell centres inside the true footprints is the truth's
+// height (dmgen floors x floor height); outside every footprint it is 0.
+TEST(DmdTerrain, BuildingGridMatchesTheTruthHeights) {
+    const fs::path p = scratch() / "bld.dm";
+    struct Case {
+        std::string gen;
+        std::vector<std::pair<std::string, std::string>> opts;
+        bool sheds_skipped;
+    };
+    const std::vector<Case> cases = {
+        // The reader's default table: 2, 3, 1, 1 floors of 3 m.
+        {"--type-floors ordinary:2,solid:3,shed_ordinary:1,shed_solid:1", {}, false},
+        // Floor height 3.5 m, solid buildings of 6 floors given by an inline table, sheds skipped.
+        {"--floor-height 3.5 --type-floors ordinary:2,solid:6,shed_ordinary:1,shed_solid:1",
+         {{"floor-height", "3.5"}, {"type-heights", "solid=21"}, {"sheds", "skip"}},
+         true},
+    };
+    for (const auto& c : cases) {
+        SCOPED_TRACE(c.gen);
+        const auto truth = dmgen("--sheet 09LD013 --size 600 800 --seed 41 --buildings 60 --edge-buildings 3 " + c.gen, p);
+        auto opts = c.opts;
+        opts.push_back({"grid-spacing", "2"});
+        opts.push_back({"grid-method", "nearest"});  // the elevation grid is not under test here
+        opts.push_back({"inference", "none"});
+        opts.push_back({"truth", p.string() + ".json"});
+        nlohmann::json rep;
+        Dataset ds = read_with({p}, opts, &rep);
+        const auto& h = ds.grids.at("building_height");
+        const auto& id = ds.grids.at("building_id");
+        ASSERT_EQ(h.spec.nx, 400u);
+        ASSERT_EQ(h.spec.ny, 300u);
+        const double W = truth["sheet"]["west"], S = truth["sheet"]["south"], E = truth["sheet"]["east"],
+                     N = truth["sheet"]["north"];
+        std::vector<std::array<double, 4>> bbox;
+        for (const auto& b : truth["buildings"]) {
+            std::array<double, 4> bb{1e300, 1e300, -1e300, -1e300};
+            for (const auto& q : b["ring"]) {
+                bb[0] = std::min(bb[0], q[0].get<double>()); bb[1] = std::min(bb[1], q[1].get<double>());
+                bb[2] = std::max(bb[2], q[0].get<double>()); bb[3] = std::max(bb[3], q[1].get<double>());
+            }
+            bbox.push_back(bb);
+        }
+        std::size_t in_cells = 0, wrong = 0, outside_nonzero = 0, sheds = 0;
+        for (std::size_t jj = 0; jj < h.spec.ny; ++jj)
+            for (std::size_t ii = 0; ii < h.spec.nx; ++ii) {
+                const double x = h.spec.xc(ii), y = h.spec.yc(jj);
+                const nlohmann::json* hit = nullptr;
+                for (std::size_t k = 0; k < bbox.size(); ++k)
+                    if (x > W && x < E && y > S && y < N && x >= bbox[k][0] && x <= bbox[k][2] && y >= bbox[k][1] &&
+                        y <= bbox[k][3] && inside_ring(truth["buildings"][k]["ring"], x, y))
+                        hit = &truth["buildings"][k];
+                if (!hit) {
+                    if (h.at(ii, jj) != 0.0f) ++outside_nonzero;
+                    continue;
+                }
+                ++in_cells;
+                const bool shed = (*hit)["type"].get<std::string>().rfind("shed_", 0) == 0;
+                sheds += shed;
+                const double want = (shed && c.sheds_skipped) ? 0.0 : (*hit)["height"].get<double>();
+                if (std::abs(h.at(ii, jj) - want) > 1e-4) ++wrong;
+                if (want > 0 && id.at(ii, jj) <= 0) ++wrong;
+            }
+        EXPECT_GT(in_cells, 1000u);  // enough of the grid is covered for the test to mean something
+        EXPECT_GT(sheds, 0u);
+        EXPECT_EQ(wrong, 0u);
+        EXPECT_EQ(outside_nonzero, 0u);
+        const auto& bt = rep["dmd"]["buildings"]["truth"];
+        EXPECT_EQ(bt["cells"].get<std::size_t>(), in_cells);
+        EXPECT_EQ(bt["cells_with_truth_height"].get<std::size_t>(), in_cells);
+        EXPECT_EQ(rep["dmd"]["buildings"]["polygons"].get<std::size_t>(), truth["buildings"].size());
+    }
+}
+
+// The whole pipeline: a DM sheet to the particle city model.
+TEST(DmdTerrain, SheetToParticlesEndToEnd) {
+    if (cmdconvert().empty() || !fs::exists(cmdconvert())) GTEST_SKIP() << "cmdconvert not built";
+    const fs::path p = scratch() / "city.dm";
+    const auto truth = dmgen("--sheet 09LD013 --size 300 400 --no-contour-z --seed 51 --buildings 15 --edge-buildings 1 "
+                             "--hill 250 150 12 100",
+                             p);
+    const double W = truth["sheet"]["west"], S = truth["sheet"]["south"];
+    const fs::path out = scratch() / "city.h5";
+    std::ostringstream box;
+    box << W << "," << S << "," << W + 100 << "," << S + 300 << ",3";
+    auto r = sh(cmdconvert() + " --from dmd --to particles --input " + p.string() + " --output " + out.string() +
+                " --dmd.grid-spacing 2 --particles.d0 2 --particles.fluid-box " + box.str());
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_NE(r.out.find("dmd: elevation grid 200 x 150 at 2 m"), std::string::npos) << r.out;
+    const auto at = r.out.find("particles: ");
+    ASSERT_NE(at, std::string::npos) << r.out;
+    const std::string line = r.out.substr(at, r.out.find('\n', at) - at);
+    std::cout << "[ figures  ] " << line << "\n";
+    EXPECT_NE(line.find(" boundary + "), std::string::npos) << line;
+    EXPECT_NE(line.find(" fluid = "), std::string::npos) << line;
+    EXPECT_EQ(line.find(" + 0 fluid"), std::string::npos) << line;
+    EXPECT_TRUE(fs::exists(out));
+    EXPECT_TRUE(fs::exists(out.string() + ".xmf") || fs::exists(scratch() / "city.xmf"));
+}
+
+TEST(DmdTerrain, BadOptionsGiveOneClearLine) {
+    if (cmdconvert().empty() || !fs::exists(cmdconvert())) GTEST_SKIP() << "cmdconvert not built";
+    const std::string in = (data_dir() / "02JF711_head.dm.part").string();
+    const std::vector<std::pair<std::string, std::string>> cases = {
+        {"--dmd.inference smart", "option inference: 'smart' is not paper, extended or none"},
+        {"--dmd.dz -2", "option dz: must be a positive number"},
+        {"--dmd.grid-method kriging", "option grid-method: 'kriging' is not nearest, mincurv or tension"},
+        {"--dmd.grid-spacing fine", "grid-spacing: 'fine' is not a finite number"},
+        {"--dmd.grid-spacing -5", "option grid-spacing: must be > 0 m"},
+        {"--dmd.tension 1.5", "option tension: must be in [0, 1]"},
+        {"--dmd.extent 1,2,3", "option extent: '1,2,3' is not xmin,ymin,xmax,ymax"},
+        {"--dmd.extent 10,0,5,5", "needs xmax > xmin"},
+        {"--dmd.floor-height 0", "option floor-height: must be > 0 m"},
+        {"--dmd.type-heights ordinary=tall", "option type-heights: --dmd.type-heights:1: height of 'ordinary'"},
+        {"--dmd.type-heights nosuchfile", "option type-heights: 'nosuchfile' is neither a file nor"},
+        {"--dmd.sheds maybe", "option sheds: 'maybe' is not solid or skip"},
+        {"--dmd.truth /nonexistent/t.json", "option truth: cannot open /nonexistent/t.json"},
+        {"--dmd.truth " + in, "not a dmgen truth file"},
+    };
+    for (const auto& [opt, msg] : cases) {
+        const fs::path out = scratch() / "bad_opt_out";
+        auto r = sh(cmdconvert() + " --from dmd --to raster --input " + in + " --output " + out.string() + " " + opt);
+        EXPECT_NE(r.code, 0) << opt;
+        EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << opt << ": " << r.err;
+        EXPECT_NE(r.err.find(msg), std::string::npos) << opt << ": " << r.err;
+        EXPECT_FALSE(fs::exists(out)) << opt;
+    }
+    auto h = sh(cmdconvert() + " --help-plugin dmd");
+    ASSERT_EQ(h.code, 0);
+    for (const char* o : {"inference", "dz", "grid-method", "grid-spacing", "tension", "tension-edges-only", "extent",
+                          "floor-height", "type-heights", "sheds", "truth"})
+        EXPECT_NE(h.out.find(std::string("--dmd.") + o + " <"), std::string::npos) << o << "\n" << h.out;
 }
