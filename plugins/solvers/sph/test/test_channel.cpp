@@ -16,7 +16,7 @@ void print(const char* what, const std::vector<sphtest::ChannelError>& es) {
 }
 }  // namespace
 
-TEST(Channel, SeriesMatchesSpecTable) {
+TEST(SphChannel, SeriesMatchesSpecTable) {
     // SPEC 12 gives the Poiseuille mid-channel speed for L = 20, nu = 1, F = 0.02.
     const double want[] = {0.1978, 0.3704, 0.6154, 0.9125, 0.9994};
     const double t[] = {10, 20, 40, 100, 300};
@@ -30,13 +30,13 @@ TEST(Channel, SeriesMatchesSpecTable) {
 // The validation settings (tools/sph-validation/cases/*.ini): Morris no-slip
 // without the 1.5 cap, viscosity corrected for the lattice sum. Bar 1 %;
 // the target 0.5 % is asserted too.
-TEST(Channel, CouetteShortTimes) {
+TEST(SphChannel, CouetteShortTimes) {
     auto es = sphtest::run_channel(true, 1.0, 0.0125, {10, 20}, 3, 10.0, true);
     print("Couette d0 = 1", es);
     for (const auto& e : es) EXPECT_LT(e.mid_error, 0.005) << "t = " << e.t;
 }
 
-TEST(Channel, PoiseuilleShortTimes) {
+TEST(SphChannel, PoiseuilleShortTimes) {
     auto es = sphtest::run_channel(false, 1.0, 0.0125, {10, 20}, 3, 10.0, true);
     print("Poiseuille d0 = 1", es);
     for (const auto& e : es) EXPECT_LT(e.mid_error, 0.005) << "t = " << e.t;

@@ -20,14 +20,14 @@ double worst(const std::vector<sphtest::ChannelError>& es, const char* what) {
 }  // namespace
 
 // Validation settings (see test_channel.cpp).
-TEST(ChannelLong, Couette) {
+TEST(SphChannelLong, Couette) {
     const double w1 = worst(sphtest::run_channel(true, 1.0, 0.0125, kTimes, 3, 10.0, true), "Couette d0 = 1  ");
     const double w2 = worst(sphtest::run_channel(true, 0.5, 0.00625, kTimes, 3, 10.0, true), "Couette d0 = 0.5");
     EXPECT_LT(w1, 0.01);
     EXPECT_LT(w2, 0.01);
 }
 
-TEST(ChannelLong, Poiseuille) {
+TEST(SphChannelLong, Poiseuille) {
     const double w1 = worst(sphtest::run_channel(false, 1.0, 0.0125, kTimes, 3, 10.0, true), "Poiseuille d0 = 1  ");
     const double w2 = worst(sphtest::run_channel(false, 0.5, 0.00625, kTimes, 3, 10.0, true), "Poiseuille d0 = 0.5");
     EXPECT_LT(w1, 0.01);
@@ -42,7 +42,7 @@ TEST(ChannelLong, Poiseuille) {
 // discrete viscosity is 2.7 % low), which over time shows as a 2-3 % error.
 // It misses the 1 % bar (Poiseuille 5.9 % at t = 300 s), so it is not a
 // test; run it with --gtest_also_run_disabled_tests to print the figures.
-TEST(ChannelLong, DISABLED_PaperSchemeAsWritten) {
+TEST(SphChannelLong, DISABLED_PaperSchemeAsWritten) {
     worst(sphtest::run_channel(true, 1.0, 0.0125, kTimes), "Couette paper scheme d0 = 1   ");
     worst(sphtest::run_channel(false, 1.0, 0.0125, kTimes), "Poiseuille paper scheme d0 = 1");
 }

@@ -72,7 +72,7 @@ DamErrors run_dam_break(int per_a, const std::vector<std::pair<std::string, std:
 }  // namespace
 
 #ifndef SPH_LONG
-TEST(DamBreak, FrontAgainstPublishedComputation) {
+TEST(SphDamBreak, FrontAgainstPublishedComputation) {
     const auto d = run_dam_break(20);
     EXPECT_LT(d.mps, 0.05);
     // The experiments: the front must lead them, by less than 25 %.
@@ -80,7 +80,7 @@ TEST(DamBreak, FrontAgainstPublishedComputation) {
     EXPECT_LT(d.koshizuka_exp, 0.25);
 }
 #else
-TEST(DamBreakLong, FrontAgainstPublishedComputationFine) {
+TEST(SphDamBreakLong, FrontAgainstPublishedComputationFine) {
     const auto d = run_dam_break(40);
     EXPECT_LT(d.mps, 0.05);
     EXPECT_LT(d.martin_moyce, 0.25);
@@ -88,7 +88,7 @@ TEST(DamBreakLong, FrontAgainstPublishedComputationFine) {
 }
 
 // Exploration: SPH_DAM_PER_A and SPH_DAM_KEY / SPH_DAM_VALUE.
-TEST(DamBreakLong, DISABLED_Explore) {
+TEST(SphDamBreakLong, DISABLED_Explore) {
     const char* n = std::getenv("SPH_DAM_PER_A");
     const char* k = std::getenv("SPH_DAM_KEY");
     const char* v = std::getenv("SPH_DAM_VALUE");

@@ -87,7 +87,7 @@ TankResult run_tank(int dims, double d0, int n, double t_end,
 
 #ifndef SPH_LONG
 // The paper's scheme as written, 2D, 20 layers.
-TEST(Hydrostatic, TankAtRest2D) {
+TEST(SphHydrostatic, TankAtRest2D) {
     auto r = run_tank(2, 0.05, 20, 1.0);
     EXPECT_LT(r.worst_pressure, 0.02);
     EXPECT_LT(r.max_speed_ratio, 0.02);
@@ -101,7 +101,7 @@ TEST(Hydrostatic, TankAtRest2D) {
 // speed still grows from 0.012 to 0.033 m/s over t = 0.5 .. 1 s (measured
 // 2026-12-14). Run with --gtest_also_run_disabled_tests; SPH_TANK_WHERE=1
 // prints where the fastest particle is.
-TEST(HydrostaticLong, DISABLED_TankAtRest3DSlabWithDensityDiffusion) {
+TEST(SphHydrostaticLong, DISABLED_TankAtRest3DSlabWithDensityDiffusion) {
     auto r = run_tank(3, 0.05, 20, 1.0, {{"sph.density_diffusion", "0.1"}, {"sph.artificial_viscosity", "0.1"}});
     EXPECT_LT(r.worst_pressure, 0.02);
     EXPECT_LT(r.late_speed_ratio, 0.02);

@@ -25,7 +25,7 @@ double simpson(F f, double b, int n) {
 }
 }  // namespace
 
-TEST(CubicSplineKernel, IntegratesToOne3D) {
+TEST(SphCubicSplineKernel, IntegratesToOne3D) {
     const CubicSplineKernel k(1.2, 3);
     // The spline is piecewise cubic; Simpson's rule on a grid that includes
     // q = 1 is exact for the r^2 W products up to degree 5 only approximately,
@@ -34,13 +34,13 @@ TEST(CubicSplineKernel, IntegratesToOne3D) {
     EXPECT_NEAR(I, 1.0, 1e-10);
 }
 
-TEST(CubicSplineKernel, IntegratesToOne2D) {
+TEST(SphCubicSplineKernel, IntegratesToOne2D) {
     const CubicSplineKernel k(0.7, 2);
     const double I = simpson([&](double r) { return 2.0 * std::numbers::pi * r * k.W(r); }, k.support(), 20000);
     EXPECT_NEAR(I, 1.0, 1e-10);
 }
 
-TEST(CubicSplineKernel, LatticeSumIsNearOneAtPaperSmoothingLength) {
+TEST(SphCubicSplineKernel, LatticeSumIsNearOneAtPaperSmoothingLength) {
     // sum_j V_j W(x_i - x_j) on the d0 lattice with h = 1.2 d0 (SPEC 10): the
     // SPH estimate of 1. Its error is the kernel's discretisation error.
     const double d0 = 1.0;
@@ -52,7 +52,7 @@ TEST(CubicSplineKernel, LatticeSumIsNearOneAtPaperSmoothingLength) {
     EXPECT_NEAR(s, 1.0, 0.01);
 }
 
-TEST(CubicSplineKernel, GradientSumVanishesOnSymmetricNeighbourhood) {
+TEST(SphCubicSplineKernel, GradientSumVanishesOnSymmetricNeighbourhood) {
     const double d0 = 1.0;
     const CubicSplineKernel k(1.2 * d0, 3);
     double gx = 0, gy = 0, gz = 0, gabs = 0;
@@ -73,7 +73,7 @@ TEST(CubicSplineKernel, GradientSumVanishesOnSymmetricNeighbourhood) {
     EXPECT_NEAR(gz, 0.0, 1e-14);
 }
 
-TEST(CubicSplineKernel, GradientIntegratesToZeroAndMatchesFiniteDifference) {
+TEST(SphCubicSplineKernel, GradientIntegratesToZeroAndMatchesFiniteDifference) {
     const CubicSplineKernel k(1.2, 3);
     // int grad W dV = 0 <=> int_0^2h 4 pi r^2 dW/dr dr = -int 8 pi r W dr... check
     // d/dr W against central differences instead, away from the joints.
@@ -89,7 +89,7 @@ TEST(CubicSplineKernel, GradientIntegratesToZeroAndMatchesFiniteDifference) {
     EXPECT_NEAR(a, b, 1e-9);
 }
 
-TEST(CubicSplineKernel, CompactSupportNonNegativeAndContinuous) {
+TEST(SphCubicSplineKernel, CompactSupportNonNegativeAndContinuous) {
     const CubicSplineKernel k(0.6, 3);
     for (double q = 0; q < 3.0; q += 0.001) {
         const double r = q * k.h();
@@ -108,7 +108,7 @@ TEST(CubicSplineKernel, CompactSupportNonNegativeAndContinuous) {
     EXPECT_DOUBLE_EQ(k.W_zero(), k.W(0.0));
 }
 
-TEST(CellList, FindsExactlyTheBruteForceNeighbours) {
+TEST(SphCellList, FindsExactlyTheBruteForceNeighbours) {
     std::mt19937 rng(7);
     std::uniform_real_distribution<double> u(-3.0, 5.0);
     const std::size_t n = 2000;

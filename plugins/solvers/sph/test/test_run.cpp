@@ -65,7 +65,7 @@ cmd::ParticleData last_snapshot(const cmd::Report& r) {
 
 }  // namespace
 
-TEST(Run, RestartContinuesBitForBit) {
+TEST(SphRun, RestartContinuesBitForBit) {
     const fs::path dir = scratch("restart");
     const fs::path model = dam_model(dir);
     KV keys = dam_keys();
@@ -113,7 +113,7 @@ TEST(Run, RestartContinuesBitForBit) {
     EXPECT_NE(ss.str().find("snapshots/snap_000002.h5"), std::string::npos);
 }
 
-TEST(Run, ParticleLeavingClosedDomainIsAFaultNamingStepAndParticle) {
+TEST(SphRun, ParticleLeavingClosedDomainIsAFaultNamingStepAndParticle) {
     const fs::path dir = scratch("fault");
     const fs::path model = falling_model(dir);
     KV keys = {{"sph.dimensions", "2"}, {"fluid.max_speed", "5"}, {"time.end", "0.6"},
@@ -135,7 +135,7 @@ TEST(Run, ParticleLeavingClosedDomainIsAFaultNamingStepAndParticle) {
     }
 }
 
-TEST(Run, NonFiniteStateIsAFaultAndLastGoodSnapshotIsKept) {
+TEST(SphRun, NonFiniteStateIsAFaultAndLastGoodSnapshotIsKept) {
     const fs::path dir = scratch("nan");
     const fs::path model = dam_model(dir);
     KV keys = dam_keys();
@@ -160,7 +160,7 @@ TEST(Run, NonFiniteStateIsAFaultAndLastGoodSnapshotIsKept) {
     }
 }
 
-TEST(Run, OpenSideRemovesAndCountsFluid) {
+TEST(SphRun, OpenSideRemovesAndCountsFluid) {
     const fs::path dir = scratch("open");
     falling_model(dir);
     KV keys = {{"sph.dimensions", "2"}, {"fluid.max_speed", "5"}, {"time.end", "0.6"},
@@ -174,7 +174,7 @@ TEST(Run, OpenSideRemovesAndCountsFluid) {
     EXPECT_EQ(r.json["sph"]["fluid_particles"].get<std::uint64_t>(), 0u);
 }
 
-TEST(Run, BadCaseValuesNameTheKey) {
+TEST(SphRun, BadCaseValuesNameTheKey) {
     auto expect_msg = [](const KV& kv, const std::string& part) {
         try {
             sphtest::make_config(kv);
@@ -190,7 +190,7 @@ TEST(Run, BadCaseValuesNameTheKey) {
     expect_msg({{"fluid.max_speed", "1"}, {"boundary.*.velocity", "top:1 0 0"}}, "boundary.*.velocity");
 }
 
-TEST(Run, ProbesRecordDepthAndVelocityOfTankAtRest) {
+TEST(SphRun, ProbesRecordDepthAndVelocityOfTankAtRest) {
     const fs::path dir = scratch("probes");
     cmd::sph::TankSpec s;
     s.d0 = 0.05;
