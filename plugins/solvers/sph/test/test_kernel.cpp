@@ -27,9 +27,7 @@ double simpson(F f, double b, int n) {
 
 TEST(SphCubicSplineKernel, IntegratesToOne3D) {
     const CubicSplineKernel k(1.2, 3);
-    // The spline is piecewise cubic; Simpson's rule on a grid that includes
-    // q = 1 is exact for the r^2 W products up to degree 5 only approximately,
-    // so use a fine grid.
+    // r^2 W is piecewise of degree 5, so Simpson's rule is not exact: a fine grid.
     const double I = simpson([&](double r) { return 4.0 * std::numbers::pi * r * r * k.W(r); }, k.support(), 20000);
     EXPECT_NEAR(I, 1.0, 1e-10);
 }
@@ -56,8 +54,7 @@ TEST(SphCubicSplineKernel, GradientSumVanishesOnSymmetricNeighbourhood) {
     const double d0 = 1.0;
     const CubicSplineKernel k(1.2 * d0, 3);
     double gx = 0, gy = 0, gz = 0, gabs = 0;
-    // Particle i slightly off the lattice point: the neighbourhood is still
-    // point-symmetric about the lattice point only, so use i on it.
+    // Particle i on a lattice point: its neighbourhood is point-symmetric.
     for (int i = -3; i <= 3; ++i)
         for (int j = -3; j <= 3; ++j)
             for (int l = -3; l <= 3; ++l) {
@@ -75,8 +72,7 @@ TEST(SphCubicSplineKernel, GradientSumVanishesOnSymmetricNeighbourhood) {
 
 TEST(SphCubicSplineKernel, GradientIntegratesToZeroAndMatchesFiniteDifference) {
     const CubicSplineKernel k(1.2, 3);
-    // int grad W dV = 0 <=> int_0^2h 4 pi r^2 dW/dr dr = -int 8 pi r W dr... check
-    // d/dr W against central differences instead, away from the joints.
+    // dW/dr against central differences.
     for (double r : {0.1, 0.5, 1.0, 1.5, 2.0, 2.3}) {
         const double e = 1e-6;
         const double fd = (k.W(r + e) - k.W(r - e)) / (2 * e);
