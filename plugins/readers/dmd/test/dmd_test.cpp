@@ -866,11 +866,11 @@ TEST(DmdCli, FolderOfSheetsToCmdFile) {
     const std::string town = "--town -36000 -33000 -32000 -31500 --seed 11 --buildings 10 --spot-heights 3";
     const auto ta = dmgen("--sheet 09LD013 " + town, dir / "09LD013.dm");
     const auto tb = dmgen("--sheet 09LD014 " + town, dir / "09LD014.dm");
-    fs::remove(dir / "09LD013.dm.json");
-    fs::remove(dir / "09LD014.dm.json");
-    const fs::path out = scratch() / "town.h5";
+    // The truth files stay beside the sheets: a folder gives only its *.dm files.
+    const fs::path out = scratch() / "town.h5", rep = scratch() / "town.json";
     auto r = sh(cmdconvert() + " --from dmd --to cmd --input " + dir.string() + " --output " + out.string() +
-                " --dmd.grid-spacing 25");
+                " --dmd.grid-spacing 25 --dmd.truth " + (dir / "09LD013.dm.json").string() + " --dmd.truth " +
+                (dir / "09LD014.dm.json").string() + " --report " + rep.string());
     ASSERT_EQ(r.code, 0) << r.err;
     EXPECT_NE(r.out.find("sheets 09LD013,09LD014"), std::string::npos) << r.out;
     std::set<int> ids;
@@ -884,6 +884,13 @@ TEST(DmdCli, FolderOfSheetsToCmdFile) {
     EXPECT_EQ(back.grids.at("elevation").spec.nx, 160u);
     EXPECT_EQ(back.grids.at("elevation").spec.ny, 60u);
     EXPECT_TRUE(back.grids.count("building_height"));
+    // Both truth files are used: every contour feature (a piece joined across
+    // the edge by its first element) has its true z; the grid is scored.
+    std::ifstream rin(rep);
+    const auto jr = nlohmann::json::parse(rin);
+    EXPECT_EQ(jr["dmd"]["inference"]["truth_contours"].get<std::size_t>(), layer(back, "contours").features.size());
+    EXPECT_EQ(jr["dmd"]["inference"]["truth_source"].get<std::string>(), "dmgen truth");
+    EXPECT_GT(jr["dmd"]["grid"]["error"]["cells_all"].get<std::size_t>(), 0u);
     const auto& bl = layer(back, "buildings");
     EXPECT_EQ(bl.features.size(), ids.size());
     std::set<std::int64_t> got;
@@ -1249,7 +1256,7 @@ TEST(DmdTerrain, SheetToParticlesEndToEnd) {
     EXPECT_NE(line.find(" fluid = "), std::string::npos) << line;
     EXPECT_EQ(line.find(" + 0 fluid"), std::string::npos) << line;
     EXPECT_TRUE(fs::exists(out));
-    EXPECT_TRUE(fs::exists(out.string() + ".xmf") || fs::exists(scratch() / "city.xmf"));
+    EXPECT_TRUE(fs::exists(out.string() + ".xmf"));
 }
 
 TEST(DmdTerrain, BadOptionsGiveOneClearLine) {
