@@ -69,7 +69,7 @@ def render(job, view):
     view.CameraPosition = [cx - 0.55 * span, cy - 0.85 * span, cz + 0.6 * span]
     view.CameraViewUp = [0, 0, 1]
     ResetCamera(view)
-    view.GetActiveCamera().Dolly(1.2)
+    view.GetActiveCamera().Dolly(1.3)
     Render(view)
     SaveScreenshot(job["png"], view, ImageResolution=[1600, 1000])
     for p in made:
