@@ -194,6 +194,15 @@ TerrainResult apply_terrain(Dataset& ds, const std::vector<File>& files, const M
             ext.ymax = std::max(ext.ymax, r.y1);
         }
     }
+    // Refuse before allocating: three float grids and a sparse solve per cell.
+    const double cells = std::ceil((ext.xmax - ext.xmin) / o.grid_spacing) * std::ceil((ext.ymax - ext.ymin) / o.grid_spacing);
+    if (cells > 1e8) {
+        std::ostringstream m;
+        m << "dmd: option grid-spacing: " << o.grid_spacing << " m over " << (ext.xmax - ext.xmin) << " x "
+          << (ext.ymax - ext.ymin) << " m gives " << cells << " cells (more than 10^8); give a larger spacing or "
+          << "a smaller --dmd.extent";
+        throw OptionError(m.str());
+    }
     const GridSpec spec = terrain::grid_spec_for(ext, o.grid_spacing);
     Stopwatch tg;
     auto samples = terrain::collect_elevation_samples(contours, points, o.grid_spacing);

@@ -272,8 +272,6 @@ private:
             if (!(v[2] > v[0] && v[3] > v[1]))
                 throw cmd::OptionError("dmd: option extent: '" + extent_ + "' needs xmax > xmin and ymax > ymin");
             t.extent = cmd::terrain::Extent{v[0], v[1], v[2], v[3]};
-            if (t.grid_spacing > 0 && (v[2] - v[0]) / t.grid_spacing * (v[3] - v[1]) / t.grid_spacing > 1e9)
-                throw cmd::OptionError("dmd: option extent: more than 10^9 cells at grid-spacing " + grid_spacing_);
         }
         if (!(floor_height_ > 0) || !std::isfinite(floor_height_))
             throw cmd::OptionError("dmd: option floor-height: must be > 0 m");

@@ -1269,6 +1269,7 @@ TEST(DmdTerrain, BadOptionsGiveOneClearLine) {
         {"--dmd.grid-spacing fine", "grid-spacing: 'fine' is not a finite number"},
         {"--dmd.grid-spacing -5", "option grid-spacing: must be > 0 m"},
         {"--dmd.tension 1.5", "option tension: must be in [0, 1]"},
+        {"--dmd.grid-spacing 0.001", "option grid-spacing: 0.001 m over 2000 x 1500 m gives 3e+12 cells (more than 10^8)"},
         {"--dmd.extent 1,2,3", "option extent: '1,2,3' is not xmin,ymin,xmax,ymax"},
         {"--dmd.extent 10,0,5,5", "needs xmax > xmin"},
         {"--dmd.floor-height 0", "option floor-height: must be > 0 m"},
