@@ -122,10 +122,15 @@ r = LegacyVTKReader(FileNames=["$work/pics/iso_snap_000000.vtk"])
 UpdatePipeline(proxy=r)
 i = r.GetDataInformation()
 print("PV", i.GetNumberOfPoints(), i.GetNumberOfCells())
+from paraview.simple import OpenDataFile
+s = OpenDataFile("$work/pics/iso.vtk.series")
+print("SERIES", " ".join("%g" % t for t in s.TimestepValues))
 EOF
 )
   want=$(awk '/^POINTS/{p=$2} /^POLYGONS/{c=$2} END{print "PV", p, c}' "$work/pics/iso_snap_000000.vtk")
   [ "$(echo "$out" | grep '^PV')" = "$want" ] && pass "ParaView reads the iso-surface ($want)" || fail "ParaView read: '$out' vs '$want'"
+  [ "$(echo "$out" | grep '^SERIES')" = "SERIES 0 0.5" ] && pass "ParaView opens iso.vtk.series with times 0, 0.5" \
+    || fail "ParaView series: '$out'"
 fi
 
 # 5. --times picks the nearest snapshot; --3d none; only the asked-for pictures.
