@@ -1293,3 +1293,22 @@ TEST(DmdTerrain, BadOptionsGiveOneClearLine) {
                           "floor-height", "type-heights", "sheds", "truth"})
         EXPECT_NE(h.out.find(std::string("--dmd.") + o + " <"), std::string::npos) << o << "\n" << h.out;
 }
+
+// No point with z and no contour z: nothing can be labelled; the result is an
+// empty labelling and no elevation grid, said in the report, not an error.
+TEST(DmdTerrain, NothingWithZGivesAReportedEmptyResult) {
+    const fs::path p = scratch() / "noz.dm";
+    dmgen("--sheet 09LD013 --size 600 800 --no-contour-z --spot-heights 0 --control-points 0 --seed 61", p);
+    nlohmann::json rep;
+    Dataset ds = read_with({p}, {}, &rep);
+    const auto& j = rep["dmd"];
+    EXPECT_GT(j["inference"]["N0"].get<int>(), 0);
+    EXPECT_EQ(j["inference"]["N"].get<int>(), 0);
+    EXPECT_FALSE(j["grid"]["made"].get<bool>());
+    EXPECT_EQ(j["grid"]["reason"].get<std::string>(), "too few samples with z");
+    EXPECT_FALSE(ds.grids.count("elevation"));
+    EXPECT_TRUE(ds.grids.count("building_height"));
+    bool warned = false;
+    for (const auto& l : rep["summary"]) warned |= l.get<std::string>().find("warning: no elevation grid") != std::string::npos;
+    EXPECT_TRUE(warned) << rep["summary"].dump();
+}
