@@ -37,3 +37,11 @@ else()
            COMMAND sh -c "echo 'pvpython not found: install Debian paraview python3-paraview (tools/setup --deps)'; exit 1")
 endif()
 set_tests_properties(particles_pvpython_point_count PROPERTIES FIXTURES_REQUIRED particles_pv_sample TIMEOUT 120)
+
+# cmdconvert --from dmd --to particles on a dmgen sheet (needs the dmd reader
+# and the cmd writer, and python3 for dmgen).
+if(TARGET cmdconvert AND TARGET cmd_reader_dmd AND TARGET cmd_writer_cmd)
+  cmd_add_test(NAME particles_dm_e2e_test SOURCES test_particles_dm_e2e.cpp)
+  add_dependencies(particles_dm_e2e_test cmdconvert cmd_reader_dmd cmd_writer_cmd cmd_writer_particles)
+  target_include_directories(particles_dm_e2e_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+endif()
