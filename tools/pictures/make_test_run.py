@@ -56,7 +56,7 @@ def write(path, fluid, time, step):
     kind = np.r_[np.ones(nb, dtype=np.uint8), np.zeros(len(fluid), dtype=np.uint8)]
     group = np.r_[bgroup, np.ones(len(fluid), dtype=np.int32)]
     with h5py.File(path, "w") as f:
-        f.attrs["format"] = np.bytes_("cmdhub particles")
+        f.attrs["format"] = "cmdhub particles"  # variable-length UTF-8, as core writes it
         f.attrs["schema_version"] = np.int32(1)
         f.attrs["d0"] = D0
         f.attrs["n0"] = np.int32(3)

@@ -191,5 +191,45 @@ bad missing_model "nothere.h5: no such file" "$work/run" --model "$work/nothere.
 bad bad_geojson "not a GeoJSON FeatureCollection" "$work/run" --buildings "$work/notfc.geojson"
 bad bad_option "unrecognized arguments" "$work/run" --colour red
 
+# 9. A real run (when CMDSOLVE is set, as ctest does): the synthetic t = 0 state
+# as the model, 30 steps of cmdsolve --solver sph, make-pictures on its output
+# folder. Every snapshot gets its pictures; the first is the model, so its depth
+# is H = 3.0 m within d0/2 in the block's interior and its iso-surface box the block's.
+sph_plugin=${CMDHUB_PLUGIN_PATH:-}/libcmd_solver_sph.so
+if [ -n "${CMDSOLVE:-}" ] && [ -x "$CMDSOLVE" ] && [ -f "$sph_plugin" ]; then
+  cp "$work/run/snapshots/snap_000000.h5" "$work/model.h5"
+  printf '[time]\nend = 0.1\nmax_steps = 30\noutput_every = 0.02\n[fluid]\nmax_speed = 8\n[domain]\nopen = x- x+ y- y+\n' \
+    >"$work/case.ini"
+  if "$CMDSOLVE" --solver sph --model "$work/model.h5" --case "$work/case.ini" --output "$work/solved" \
+       >"$work/solve.out" 2>&1; then
+    "$MP" "$work/solved" --times all --3d none --output "$work/pics_solved" --quiet || fail "make-pictures on a cmdsolve run"
+    $PY - "$work/solved" "$work/pics_solved" <<'EOF' && pass "cmdsolve run: pictures of every snapshot, t = 0 depth 3.0 m" || fail "cmdsolve run"
+import glob, json, sys
+import numpy as np
+run, pics = sys.argv[1], sys.argv[2]
+j = json.load(open(pics + "/pictures.json"))
+snaps = sorted(glob.glob(run + "/snapshots/snap_*.h5"))
+assert len(j["snapshots"]) == len(snaps) >= 2, (len(j["snapshots"]), len(snaps))
+for s in j["snapshots"]:
+    for k in ("depth_png", "iso_vtk", "depth_asc"):
+        assert k in s, (s, k)
+first = j["snapshots"][0]
+assert first["time"] == 0 and first["step"] == 0, first
+lines = open(pics + "/" + first["depth_asc"]).read().split("\n")
+z = np.array(" ".join(lines[6:]).split(), dtype=float).reshape(30, 40)[::-1]
+inner = z[10:18, 7:13]
+assert np.all(np.abs(inner - 3.0) <= 0.25), inner
+want = [2.5, 4, 0.25, 7.5, 10, 3.25]
+assert np.all(np.abs(np.array(first["iso_bounds"]) - want) <= 0.5), first["iso_bounds"]
+report = json.load(open(run + "/report.json"))
+assert abs(j["snapshots"][-1]["time"] - report["sph"]["time_end"]) < 1e-9, (j["snapshots"][-1]["time"], report["sph"])
+EOF
+  else
+    tail -3 "$work/solve.out"; fail "cmdsolve on the synthetic model"
+  fi
+else
+  echo "skip: the cmdsolve run check (needs CMDSOLVE and \$CMDHUB_PLUGIN_PATH/libcmd_solver_sph.so built)"
+fi
+
 if [ $fails -ne 0 ]; then echo "FAILED: $fails check(s)"; exit 1; fi
 echo "PASS"
