@@ -6,9 +6,12 @@
 // run as cmdconvert runs it; the program prints the counts, the time of the
 // write and the peak resident memory of the whole process.
 //
-//   bench_particles_writer [--width 800] [--depth 600] [--d0 1] [--water 300] [--output FILE] [--keep]
+//   bench_particles_writer [--width 800] [--depth 600] [--d0 1] [--water 300] [--grid D]
+//                          [--output FILE] [--keep]
 //
 // --water: width of the water mass along x (the city starts 20 m further).
+// --grid: cell size of the generated grids (default d0); another value makes
+// the writer resample them to d0 (the dmd reader's default is 5 m).
 //
 // Also makes the city shown in the README's screenshot (tools/pvbatch).
 #include <cmath>
@@ -39,6 +42,7 @@ double hash01(long a, long b) {
 
 struct Args {
     double width = 800, depth = 600, d0 = 1, water = 300;
+    double grid = 0;  // input grid cell size, m (0: d0, no resampling)
     std::string output;
     bool keep = false;
 };
@@ -55,9 +59,10 @@ Args parse(int argc, char** argv) {
         else if (k == "--depth") a.depth = std::stod(value());
         else if (k == "--d0") a.d0 = std::stod(value());
         else if (k == "--water") a.water = std::stod(value());
+        else if (k == "--grid") a.grid = std::stod(value());
         else if (k == "--output") a.output = value();
         else if (k == "--keep") a.keep = true;
-        else throw cmd::OptionError("unknown argument " + k + " (--width, --depth, --d0, --water, --output, --keep)");
+        else throw cmd::OptionError("unknown argument " + k + " (--width, --depth, --d0, --water, --grid, --output, --keep)");
     }
     return a;
 }
@@ -67,9 +72,10 @@ Args parse(int argc, char** argv) {
 int main(int argc, char** argv) try {
     const Args a = parse(argc, argv);
     cmd::GridSpec s;
-    s.dx = s.dy = a.d0;
-    s.nx = static_cast<std::size_t>(std::floor(a.width / a.d0 + 1e-9));
-    s.ny = static_cast<std::size_t>(std::floor(a.depth / a.d0 + 1e-9));
+    const double cell = a.grid > 0 ? a.grid : a.d0;
+    s.dx = s.dy = cell;
+    s.nx = static_cast<std::size_t>(std::floor(a.width / cell + 1e-9));
+    s.ny = static_cast<std::size_t>(std::floor(a.depth / cell + 1e-9));
     cmd::Dataset data;
     data.meta.crs_epsg = 6676;  // JGD2011 / Japan Plane Rectangular CS IV (Kochi), as for the paper's city
     auto& z = data.grids["elevation"] = cmd::GridLayer("elevation", s);
@@ -92,7 +98,7 @@ int main(int argc, char** argv) try {
             const double bx = x_city + bi * pitch + 3, by = bj * pitch + 3;
             ++n_buildings;
             // Cells whose centre is in [bx, bx + w) x [by, by + d).
-            auto first = [&](double lo) { return static_cast<std::size_t>(std::max(0.0, std::ceil(lo / a.d0 - 0.5))); };
+            auto first = [&](double lo) { return static_cast<std::size_t>(std::max(0.0, std::ceil(lo / cell - 0.5))); };
             for (std::size_t j = first(by); j < s.ny && s.yc(j) < by + d; ++j)
                 for (std::size_t i = first(bx); i < s.nx && s.xc(i) < bx + w; ++i) {
                     h.at(i, j) = static_cast<float>(H);
@@ -120,7 +126,8 @@ int main(int argc, char** argv) try {
     writer->write(data, out, ctx);
     const double seconds = clock.seconds();
     const auto& r = report.json["particles"];
-    std::cout << "city " << a.width << " x " << a.depth << " m, d0 " << a.d0 << " m, " << n_buildings
+    std::cout << "city " << a.width << " x " << a.depth << " m, grids at " << cell << " m, d0 " << a.d0 << " m, "
+              << n_buildings
               << " buildings, fluid-box " << box << "\n"
               << "boundary " << r["boundary"].get<std::size_t>() << ", fluid " << r["fluid"].get<std::size_t>()
               << ", total " << r["total"].get<std::size_t>() << "\n"
