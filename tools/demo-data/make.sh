@@ -7,7 +7,7 @@
 set -euo pipefail
 cd "$(dirname "$0")"
 G=(python3 ../dmgen/dmgen.py --size 250 250 --town -36000 -33000 -35500 -32750
-   --slope-east 0.04 --slope-north 0.01 --dz 1 --buildings 500 --edge-buildings 5
+   --slope-east 0.05 --slope-north 0.01 --dz 2 --buildings 500 --edge-buildings 5
    --spot-heights 12 --control-points 2 --seed 7 --no-contour-z --roads 3 --floors 1 6)
 "${G[@]}" --sheet 09LD013 --origin -33000 -36000 --output 09LD013.dm --truth 09LD013.truth.json
 "${G[@]}" --sheet 09LD014 --origin -33000 -35750 --output 09LD014.dm --truth 09LD014.truth.json
