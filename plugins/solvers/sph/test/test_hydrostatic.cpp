@@ -25,7 +25,7 @@ TankResult run_tank(int dims, double d0, int n, double t_end,
     s.nx = s.fx = n;
     s.fz = n;
     s.nz_wall = n + 2;
-    s.ny = s.fy = dims == 2 ? 0 : 3;
+    s.ny = s.fy = dims == 2 ? 0 : (std::getenv("SPH_TANK_NY") ? std::atoi(std::getenv("SPH_TANK_NY")) : 3);
     s.walls_y = false;
     std::vector<std::pair<std::string, std::string>> kv = {
         {"fluid.rho0", "1000"}, {"fluid.nu", "1e-6"}, {"fluid.max_speed", std::to_string(std::sqrt(2 * g * H))},
@@ -99,10 +99,17 @@ TEST(SphHydrostatic, TankAtRest2D) {
 // 0.12 sqrt(g H) within 1 s; with delta-SPH 0.1 and artificial viscosity 0.1
 // the pressure stays within 2 % (layers 1 .. n-4: +1.0 .. +1.9 %) but the rms
 // speed still grows from 0.012 to 0.033 m/s over t = 0.5 .. 1 s (measured
-// 2026-12-14). Run with --gtest_also_run_disabled_tests; SPH_TANK_WHERE=1
-// prints where the fastest particle is.
+// 2026-12-14). XSPH off, no reordering, or a slab 8 particles thick
+// (SPH_TANK_NY=8) give the same rms speeds: it is an x-z mode, not the slab.
+// Run with --gtest_also_run_disabled_tests; SPH_TANK_WHERE=1 prints where the
+// fastest particle is.
 TEST(SphHydrostaticLong, DISABLED_TankAtRest3DSlabWithDensityDiffusion) {
-    auto r = run_tank(3, 0.05, 20, 1.0, {{"sph.density_diffusion", "0.1"}, {"sph.artificial_viscosity", "0.1"}});
+    std::vector<std::pair<std::string, std::string>> extra = {{"sph.density_diffusion", "0.1"},
+                                                              {"sph.artificial_viscosity", "0.1"}};
+    // SPH_TANK_KEY / SPH_TANK_VALUE add a key (for exploring).
+    if (std::getenv("SPH_TANK_KEY") && std::getenv("SPH_TANK_VALUE"))
+        extra.push_back({std::getenv("SPH_TANK_KEY"), std::getenv("SPH_TANK_VALUE")});
+    auto r = run_tank(3, 0.05, 20, 1.0, extra);
     EXPECT_LT(r.worst_pressure, 0.02);
     EXPECT_LT(r.late_speed_ratio, 0.02);
 }
