@@ -10,6 +10,7 @@
 
 #include <boost/program_options.hpp>
 
+#include "cmdhub/cli.hpp"
 #include "cmdhub/error.hpp"
 #include "cmdhub/registry.hpp"
 #include "cmdhub/report.hpp"
@@ -18,35 +19,6 @@ namespace fs = std::filesystem;
 namespace po = boost::program_options;
 
 namespace {
-
-struct PluginOption {
-    std::string plugin, name, value;
-};
-
-// `--name.option VALUE` or `--name.option=VALUE` go to plugins; everything
-// else to Program_options. A plugin option followed by another `--` option
-// (or nothing) is a flag and means "true".
-std::vector<std::string> split_plugin_options(int argc, char** argv, std::vector<PluginOption>& out) {
-    std::vector<std::string> rest;
-    for (int i = 1; i < argc; ++i) {
-        std::string a = argv[i];
-        if (a.rfind("--", 0) == 0) {
-            std::string body = a.substr(2);
-            auto eq = body.find('=');
-            std::string key = body.substr(0, eq);
-            auto dot = key.find('.');
-            if (dot != std::string::npos && dot > 0 && dot + 1 < key.size()) {
-                PluginOption o{key.substr(0, dot), key.substr(dot + 1), "true"};
-                if (eq != std::string::npos) o.value = body.substr(eq + 1);
-                else if (i + 1 < argc && std::string(argv[i + 1]).rfind("--", 0) != 0) o.value = argv[++i];
-                out.push_back(o);
-                continue;
-            }
-        }
-        rest.push_back(a);
-    }
-    return rest;
-}
 
 void print_plugin_help(const cmd::PluginRecord& r) {
     std::cout << r.info.name << " (" << cmd::to_string(r.info.kind) << ", version " << r.info.version << ")\n  "
@@ -76,8 +48,8 @@ std::string join_options(const cmd::OptionSet& s) {
 }
 
 int run(int argc, char** argv) {
-    std::vector<PluginOption> plugin_opts;
-    auto rest = split_plugin_options(argc, argv, plugin_opts);
+    std::vector<cmd::PluginOption> plugin_opts;
+    auto rest = cmd::split_plugin_options(argc, argv, plugin_opts);
 
     std::string from, to, output, report_path;
     std::vector<std::string> inputs, plugin_path, help_plugin;

@@ -11,6 +11,7 @@
 
 #include <boost/program_options.hpp>
 
+#include "cmdhub/cli.hpp"
 #include "cmdhub/error.hpp"
 #include "cmdhub/registry.hpp"
 #include "cmdhub/report.hpp"
@@ -19,34 +20,6 @@ namespace fs = std::filesystem;
 namespace po = boost::program_options;
 
 namespace {
-
-struct PluginOption {
-    std::string plugin, name, value;
-};
-
-// `--name.key VALUE` (or `--name.key=VALUE`) go to the solver; the rest to
-// Program_options (the same rule as cmdconvert).
-std::vector<std::string> split_plugin_options(int argc, char** argv, std::vector<PluginOption>& out) {
-    std::vector<std::string> rest;
-    for (int i = 1; i < argc; ++i) {
-        std::string a = argv[i];
-        if (a.rfind("--", 0) == 0) {
-            std::string body = a.substr(2);
-            auto eq = body.find('=');
-            std::string key = body.substr(0, eq);
-            auto dot = key.find('.');
-            if (dot != std::string::npos && dot > 0 && dot + 1 < key.size()) {
-                PluginOption o{key.substr(0, dot), key.substr(dot + 1), "true"};
-                if (eq != std::string::npos) o.value = body.substr(eq + 1);
-                else if (i + 1 < argc && std::string(argv[i + 1]).rfind("--", 0) != 0) o.value = argv[++i];
-                out.push_back(o);
-                continue;
-            }
-        }
-        rest.push_back(a);
-    }
-    return rest;
-}
 
 // A key `section.NAME.key` (e.g. [boundary.2] velocity) goes to the solver's
 // per-instance option `section.*.key` as "NAME:value".
@@ -107,8 +80,8 @@ void print_plugin_help(const cmd::PluginRecord& r) {
 }
 
 int run(int argc, char** argv, int rank, int size) {
-    std::vector<PluginOption> plugin_opts;
-    auto rest = split_plugin_options(argc, argv, plugin_opts);
+    std::vector<cmd::PluginOption> plugin_opts;
+    auto rest = cmd::split_plugin_options(argc, argv, plugin_opts);
 
     std::string solver_name, model, case_file, output;
     std::vector<std::string> plugin_path, help_plugin;
