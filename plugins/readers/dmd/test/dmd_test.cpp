@@ -821,7 +821,7 @@ std::string cmdconvert() {
 }  // namespace
 
 TEST(DmdCli, ToGeojsonReadByOgrinfoWithTheCrs) {
-    if (cmdconvert().empty() || !fs::exists(cmdconvert())) GTEST_SKIP() << "cmdconvert not built";
+    ASSERT_TRUE(!cmdconvert().empty() && fs::exists(cmdconvert())) << "cmdconvert not built: " << cmdconvert();
     const fs::path out = scratch() / "gj711";
     const fs::path report = scratch() / "gj711.json";
     auto r = sh(cmdconvert() + " --from dmd --to geojson --input " +
@@ -860,7 +860,7 @@ TEST(DmdCli, ToGeojsonReadByOgrinfoWithTheCrs) {
 }
 
 TEST(DmdCli, FolderOfSheetsToCmdFile) {
-    if (cmdconvert().empty() || !fs::exists(cmdconvert())) GTEST_SKIP() << "cmdconvert not built";
+    ASSERT_TRUE(!cmdconvert().empty() && fs::exists(cmdconvert())) << "cmdconvert not built: " << cmdconvert();
     const fs::path dir = scratch() / "town";
     fs::create_directories(dir);
     const std::string town = "--town -36000 -33000 -32000 -31500 --seed 11 --buildings 10 --spot-heights 3";
@@ -902,7 +902,7 @@ TEST(DmdCli, FolderOfSheetsToCmdFile) {
 }
 
 TEST(DmdCli, BadSheetGivesOneLineAndNoOutput) {
-    if (cmdconvert().empty() || !fs::exists(cmdconvert())) GTEST_SKIP() << "cmdconvert not built";
+    ASSERT_TRUE(!cmdconvert().empty() && fs::exists(cmdconvert())) << "cmdconvert not built: " << cmdconvert();
     auto recs = records_of(slurp(data_dir() / "02JF711_head.dm.part"));
     recs[11].replace(14, 7, "9999999");
     const fs::path bad = scratch() / "bad_outside.dm";
@@ -1088,7 +1088,7 @@ TEST(DmdTerrain, RealExcerptsWithStoredZHiddenGiveNoWrongLabel) {
 // be at least as accurate); --to geojson shows the inferred z of a sheet
 // without contour z.
 TEST(DmdTerrain, RasterAndGeojsonEndToEnd) {
-    if (cmdconvert().empty() || !fs::exists(cmdconvert())) GTEST_SKIP() << "cmdconvert not built";
+    ASSERT_TRUE(!cmdconvert().empty() && fs::exists(cmdconvert())) << "cmdconvert not built: " << cmdconvert();
     const fs::path p = scratch() / "e2e.dm";
     // 800 x 600 m, all land (the sea below every contour), contours every 2 m.
     const std::string terrain = "--sheet 09LD013 --size 600 800 --seed 31 --sea-level -100 --z0 10 "
@@ -1235,7 +1235,7 @@ TEST(DmdTerrain, BuildingGridMatchesTheTruthHeights) {
 
 // The whole pipeline: a DM sheet to the particle city model.
 TEST(DmdTerrain, SheetToParticlesEndToEnd) {
-    if (cmdconvert().empty() || !fs::exists(cmdconvert())) GTEST_SKIP() << "cmdconvert not built";
+    ASSERT_TRUE(!cmdconvert().empty() && fs::exists(cmdconvert())) << "cmdconvert not built: " << cmdconvert();
     const fs::path p = scratch() / "city.dm";
     const auto truth = dmgen("--sheet 09LD013 --size 300 400 --no-contour-z --seed 51 --buildings 15 --edge-buildings 1 "
                              "--hill 250 150 12 100",
@@ -1260,7 +1260,7 @@ TEST(DmdTerrain, SheetToParticlesEndToEnd) {
 }
 
 TEST(DmdTerrain, BadOptionsGiveOneClearLine) {
-    if (cmdconvert().empty() || !fs::exists(cmdconvert())) GTEST_SKIP() << "cmdconvert not built";
+    ASSERT_TRUE(!cmdconvert().empty() && fs::exists(cmdconvert())) << "cmdconvert not built: " << cmdconvert();
     const std::string in = (data_dir() / "02JF711_head.dm.part").string();
     const std::vector<std::pair<std::string, std::string>> cases = {
         {"--dmd.inference smart", "option inference: 'smart' is not paper, extended or none"},
