@@ -1,7 +1,7 @@
 # Models and comparisons of the SPH validation cases, and the end-to-end
 # ctests that run them through `mpirun -np 1 cmdsolve`.
 add_executable(sph-validation-model sph_validation_model.cpp)
-target_link_libraries(sph-validation-model PRIVATE cmd_sph_engine)
+target_link_libraries(sph-validation-model PRIVATE cmd_sph_validation)
 
 if(CMDHUB_BUILD_TESTS)
   set(_env "CMDHUB_PLUGIN_PATH=${CMDHUB_PLUGIN_BUILD_DIR}"

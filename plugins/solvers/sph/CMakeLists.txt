@@ -1,9 +1,24 @@
 # The SPH solver. The scheme is a static library so that the tests and the
 # benchmark drive it directly; the plugin is a thin wrapper around it.
-# Every source of src/ and src/parallel/ but the plugin's entry point.
-file(GLOB _sph_engine_sources CONFIGURE_DEPENDS src/*.cpp src/parallel/*.cpp)
-list(REMOVE_ITEM _sph_engine_sources ${CMAKE_CURRENT_SOURCE_DIR}/src/sph_plugin.cpp)
+# src/ by its parts: scheme/ (kernel, equation of state, pair physics),
+# neighbours/ (cell list, candidate filters), simulation/ (particle storage,
+# the step), parallel/ (MPI: decomposition, halo, migration), run/ (case
+# keys, the time loop, output, checkpoints), hazard/ (maps, gauges, forces).
+file(GLOB _sph_engine_sources CONFIGURE_DEPENDS src/*/*.cpp)
+# Hand-written x86-64 kernels (AVX2/AVX-512 copies of the pair loop, chosen at
+# run time) are built on x86-64 only; elsewhere, and with this option off,
+# the solver has the portable path alone (simulation/simd_path.hpp).
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$")
+  set(_sph_x86 ON)
+else()
+  set(_sph_x86 OFF)
+endif()
+option(CMDHUB_SPH_X86_KERNELS "SPH solver: build the x86-64 AVX2/AVX-512 kernels" ${_sph_x86})
+if(NOT CMDHUB_SPH_X86_KERNELS)
+  list(FILTER _sph_engine_sources EXCLUDE REGEX "_x86\\.cpp$")
+endif()
 add_library(cmd_sph_engine STATIC ${_sph_engine_sources})
+target_compile_definitions(cmd_sph_engine PRIVATE CMDHUB_SPH_X86_KERNELS=$<BOOL:${CMDHUB_SPH_X86_KERNELS}>)
 target_include_directories(cmd_sph_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(cmd_sph_engine PUBLIC cmdhub_core MPI::MPI_C)
 # The C API only (Open MPI's mpi.h would otherwise pull in its deprecated C++ bindings).
@@ -13,6 +28,14 @@ set_target_properties(cmd_sph_engine PROPERTIES POSITION_INDEPENDENT_CODE ON
                       CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
 
 cmd_add_plugin(KIND solver NAME sph SOURCES src/sph_plugin.cpp LIBRARIES cmd_sph_engine)
+
+# The validation cases' models and their published or analytic reference
+# values (SPEC 12): used by the tests, the benchmark and tools/sph-validation,
+# not by the solver.
+add_library(cmd_sph_validation STATIC validation/validation_models.cpp)
+target_include_directories(cmd_sph_validation PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/validation)
+target_link_libraries(cmd_sph_validation PUBLIC cmdhub_core)
+target_compile_options(cmd_sph_validation PRIVATE -Wall -Wextra)
 
 if(CMDHUB_BUILD_TESTS)
   add_subdirectory(test)

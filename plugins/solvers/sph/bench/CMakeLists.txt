@@ -1,2 +1,2 @@
 add_executable(bench_sph_dam_break_3d bench_dam_break_3d.cpp)
-target_link_libraries(bench_sph_dam_break_3d PRIVATE cmd_sph_engine)
+target_link_libraries(bench_sph_dam_break_3d PRIVATE cmd_sph_engine cmd_sph_validation)

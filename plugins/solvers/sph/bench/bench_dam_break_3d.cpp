@@ -17,7 +17,7 @@
 
 #include "cmdhub/options.hpp"
 #include "cmdhub/report.hpp"
-#include "simulation.hpp"
+#include "simulation/simulation.hpp"
 #include "validation_models.hpp"
 
 int main(int argc, char** argv) {

@@ -4,9 +4,9 @@
 
 #include <iostream>
 
-#include "case_config.hpp"
+#include "run/case_config.hpp"
 #include "parallel/communicator.hpp"
-#include "run.hpp"
+#include "run/run.hpp"
 
 namespace cmd::sph {
 

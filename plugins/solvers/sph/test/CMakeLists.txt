@@ -1,26 +1,26 @@
-cmd_add_test(NAME sph_kernel_test SOURCES test_kernel.cpp LIBRARIES cmd_sph_engine)
-cmd_add_test(NAME sph_channel_test SOURCES test_channel.cpp LIBRARIES cmd_sph_engine)
-cmd_add_test(NAME sph_channel_long_test SOURCES test_channel_long.cpp LIBRARIES cmd_sph_engine
+cmd_add_test(NAME sph_kernel_test SOURCES test_kernel.cpp LIBRARIES cmd_sph_engine cmd_sph_validation)
+cmd_add_test(NAME sph_channel_test SOURCES test_channel.cpp LIBRARIES cmd_sph_engine cmd_sph_validation)
+cmd_add_test(NAME sph_channel_long_test SOURCES test_channel_long.cpp LIBRARIES cmd_sph_engine cmd_sph_validation
              LABELS long TIMEOUT 3000)
 # Long variants are the same sources built with SPH_LONG (ctest labels are per executable).
-cmd_add_test(NAME sph_hydrostatic_test SOURCES test_hydrostatic.cpp LIBRARIES cmd_sph_engine)
-cmd_add_test(NAME sph_hydrostatic_long_test SOURCES test_hydrostatic.cpp LIBRARIES cmd_sph_engine
+cmd_add_test(NAME sph_hydrostatic_test SOURCES test_hydrostatic.cpp LIBRARIES cmd_sph_engine cmd_sph_validation)
+cmd_add_test(NAME sph_hydrostatic_long_test SOURCES test_hydrostatic.cpp LIBRARIES cmd_sph_engine cmd_sph_validation
              LABELS long TIMEOUT 3000)
 target_compile_definitions(sph_hydrostatic_long_test PRIVATE SPH_LONG=1)
-cmd_add_test(NAME sph_run_test SOURCES test_run.cpp LIBRARIES cmd_sph_engine)
+cmd_add_test(NAME sph_run_test SOURCES test_run.cpp LIBRARIES cmd_sph_engine cmd_sph_validation)
 # Distributed runs against the one-process run, at 1-4 ranks (issue 7).
-cmd_add_test(NAME sph_parallel_test SOURCES test_parallel.cpp LIBRARIES cmd_sph_engine MPI_RANKS 1 2 3 4
+cmd_add_test(NAME sph_parallel_test SOURCES test_parallel.cpp LIBRARIES cmd_sph_engine cmd_sph_validation MPI_RANKS 1 2 3 4
              TIMEOUT 900)
-cmd_add_test(NAME sph_dambreak_test SOURCES test_dambreak.cpp LIBRARIES cmd_sph_engine)
-cmd_add_test(NAME sph_dambreak_long_test SOURCES test_dambreak.cpp LIBRARIES cmd_sph_engine
+cmd_add_test(NAME sph_dambreak_test SOURCES test_dambreak.cpp LIBRARIES cmd_sph_engine cmd_sph_validation)
+cmd_add_test(NAME sph_dambreak_long_test SOURCES test_dambreak.cpp LIBRARIES cmd_sph_engine cmd_sph_validation
              LABELS long TIMEOUT 3000)
 target_compile_definitions(sph_dambreak_long_test PRIVATE SPH_LONG=1)
-cmd_add_test(NAME sph_hazard_test SOURCES test_hazard.cpp LIBRARIES cmd_sph_engine)
-cmd_add_test(NAME sph_hazard_long_test SOURCES test_hazard.cpp LIBRARIES cmd_sph_engine
+cmd_add_test(NAME sph_hazard_test SOURCES test_hazard.cpp LIBRARIES cmd_sph_engine cmd_sph_validation)
+cmd_add_test(NAME sph_hazard_long_test SOURCES test_hazard.cpp LIBRARIES cmd_sph_engine cmd_sph_validation
              LABELS long TIMEOUT 3000)
 target_compile_definitions(sph_hazard_long_test PRIVATE SPH_LONG=1)
 # Wall pressure of a dam break against Lobovsky et al. 2014 (SPEC 12).
-cmd_add_test(NAME sph_wall_pressure_test SOURCES test_wall_pressure.cpp LIBRARIES cmd_sph_engine)
-cmd_add_test(NAME sph_wall_pressure_long_test SOURCES test_wall_pressure.cpp LIBRARIES cmd_sph_engine
+cmd_add_test(NAME sph_wall_pressure_test SOURCES test_wall_pressure.cpp LIBRARIES cmd_sph_engine cmd_sph_validation)
+cmd_add_test(NAME sph_wall_pressure_long_test SOURCES test_wall_pressure.cpp LIBRARIES cmd_sph_engine cmd_sph_validation
              LABELS long TIMEOUT 3000)
 target_compile_definitions(sph_wall_pressure_long_test PRIVATE SPH_LONG=1)

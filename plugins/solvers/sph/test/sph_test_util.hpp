@@ -19,11 +19,11 @@
 
 #include <gtest/gtest.h>
 
-#include "case_config.hpp"
+#include "run/case_config.hpp"
 #include "cmdhub/cmd_file.hpp"
 #include "cmdhub/dataset.hpp"
 #include "cmdhub/options.hpp"
-#include "simulation.hpp"
+#include "simulation/simulation.hpp"
 #include "validation_models.hpp"
 
 namespace sphtest {

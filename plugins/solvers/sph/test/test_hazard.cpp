@@ -11,13 +11,13 @@
 #include <numeric>
 #include <sstream>
 
-#include "building_forces.hpp"
+#include "hazard/building_forces.hpp"
 #include "cmdhub/cmd_file.hpp"
 #include "cmdhub/error.hpp"
 #include "cmdhub/options.hpp"
-#include "hazard_maps.hpp"
-#include "hazard_recorder.hpp"
-#include "probes.hpp"
+#include "hazard/hazard_maps.hpp"
+#include "hazard/hazard_recorder.hpp"
+#include "hazard/probes.hpp"
 #include "sph_test_util.hpp"
 
 namespace fs = std::filesystem;

@@ -14,9 +14,9 @@
 #include <random>
 #include <set>
 
-#include "cell_list.hpp"
-#include "cubic_spline_kernel.hpp"
-#include "hydro_iact.hpp"
+#include "neighbours/cell_list.hpp"
+#include "scheme/cubic_spline_kernel.hpp"
+#include "scheme/hydro_iact.hpp"
 
 using cmd::sph::CellList;
 using cmd::sph::CubicSplineKernel;
@@ -84,7 +84,14 @@ TEST(SphCubicSplineKernel, GradientIntegratesToZeroAndMatchesFiniteDifference) {
         const double e = 1e-6;
         const double fd = (k.W(r + e) - k.W(r - e)) / (2 * e);
         EXPECT_NEAR(k.dWdr(r), fd, 1e-7) << "r = " << r;
-        EXPECT_NEAR(k.F(r) * r, k.dWdr(r), 1e-12) << "r = " << r;
+    }
+    // The branch-free form the pair loop uses gives the scalar W and F (one formula).
+    for (double r = 0.005; r < k.support(); r += 0.01) {
+        double F, W;
+        k.F_W(r, F, W);
+        const double e = 1e-6;
+        EXPECT_NEAR(F * r, (k.W(r + e) - k.W(r - e)) / (2 * e), 1e-6) << "r = " << r;
+        EXPECT_EQ(W, k.W(r)) << "r = " << r;
     }
     // Integration by parts: int 4 pi r^2 W' dr = -int 8 pi r W dr (W(2h) = 0).
     const double a = simpson([&](double r) { return 4 * std::numbers::pi * r * r * k.dWdr(r); }, k.support(), 20000);
@@ -226,12 +233,55 @@ TEST(SphLatticeStability, SimpleCubicUnstableBodyCentredStableAtPaperSmoothingLe
     EXPECT_GT(bcc, -1e-9);
 }
 
-// The step's symmetric, vectorised pair terms (iact_fluid_pair) against the
-// reference form (iact_fluid, one side at a time), for random pairs with every
-// option on: artificial viscosity, density diffusion with its hydrostatic
-// correction, Morris no-slip factors, fluid and boundary neighbours. Both
-// sides, each term, to 1e-12 relative.
-TEST(SphPairTerms, SymmetricFormEqualsReferenceForBothSides) {
+// The pair terms the step uses (iact_fluid_pair, both sides of a pair at
+// once) against SPEC 10's equations written out for one side at a time, with
+// grad W from a central difference of W (not from the kernel's F), for
+// random pairs with every option on: artificial viscosity, density diffusion
+// with its hydrostatic correction, Morris no-slip factors, fluid and boundary
+// neighbours. Each term, to the difference quotient's accuracy; and momentum
+// is conserved exactly between two fluid particles.
+namespace {
+struct Side {
+    double rho, p, mass, vx, vy, vz;
+};
+struct SpecRates {
+    double drho = 0, ax = 0, ay = 0, az = 0, ux = 0, uy = 0, uz = 0;
+};
+// Particle i's rates from neighbour j (SPEC 10, and the papers the solver's
+// comments cite): continuity m_j v_ij . grad_i W; momentum
+// -m_j (p_i/rho_i^2 + p_j/rho_j^2 + Pi_ij) grad_i W + m_j (mu_i + mu_j)
+// (r_ij . grad_i W) / (rho_i rho_j (r^2 + 0.01 h^2)) beta v_ij; between fluid
+// particles XSPH -eps 2 m_j / (rho_i + rho_j) v_ij W and delta-SPH
+// delta h c0 2 (rho_j - rho_i - hydrostatic part) r_ji . grad_i W / (r^2 + 0.01 h^2) m_j / rho_j.
+SpecRates spec_side(const cmd::sph::HydroParams& P, double dx, double dy, double dz, const Side& i, const Side& j,
+                    bool j_fluid, double beta) {
+    const double r = std::sqrt(dx * dx + dy * dy + dz * dz), h = P.kernel.h();
+    const double e = 1e-5 * h;
+    const double dWdr = (P.kernel.W(r + e) - P.kernel.W(r - e)) / (2 * e);
+    const double gx = dWdr * dx / r, gy = dWdr * dy / r, gz = dWdr * dz / r;  // grad_i W_ij
+    const double vx = i.vx - j.vx, vy = i.vy - j.vy, vz = i.vz - j.vz;
+    const double vdotr = vx * dx + vy * dy + vz * dz;
+    SpecRates o;
+    o.drho = j.mass * (vx * gx + vy * gy + vz * gz);
+    double pi = 0;
+    if (vdotr < 0) pi = -P.av_alpha * P.c0 * (h * vdotr / (r * r + P.eta2)) / (0.5 * (i.rho + j.rho));
+    const double pr = i.p / (i.rho * i.rho) + j.p / (j.rho * j.rho) + pi;
+    const double rg = dx * gx + dy * gy + dz * gz;
+    const double visc = j.mass * P.nu * (i.rho + j.rho) * rg / (i.rho * j.rho * (r * r + P.eta2)) * beta;
+    o.ax = -j.mass * pr * gx + visc * vx;
+    o.ay = -j.mass * pr * gy + visc * vy;
+    o.az = -j.mass * pr * gz + visc * vz;
+    if (j_fluid) {
+        const double x = -P.xsph_epsilon * 2.0 * j.mass / (i.rho + j.rho) * P.kernel.W(r);
+        o.ux = x * vx, o.uy = x * vy, o.uz = x * vz;
+        const double hyd = cmd::sph::hydrostatic_density_difference(P, dx, dy, dz);
+        o.drho += P.delta * h * P.c0 * 2.0 * (j.rho - i.rho - hyd) * (-rg) / (r * r + P.eta2) * j.mass / j.rho;
+    }
+    return o;
+}
+}  // namespace
+
+TEST(SphPairTerms, BothSidesFollowTheSpecEquations) {
     cmd::sph::HydroParams P;
     P.kernel = cmd::sph::CubicSplineKernel(0.12, 3);
     P.nu = 1e-3, P.c0 = 20, P.eta2 = 0.01 * 0.12 * 0.12, P.xsph_epsilon = 0.5;
@@ -239,7 +289,7 @@ TEST(SphPairTerms, SymmetricFormEqualsReferenceForBothSides) {
     P.gz = -9.81, P.rho0 = 1000, P.gamma = 7, P.tait_B = 20 * 20 * 1000 / 7.0;
     std::srand(7);
     auto u = [](double lo, double hi) { return lo + (hi - lo) * std::rand() / double(RAND_MAX); };
-    double worst = 0;
+    double worst = 0, worst_momentum = 0;
     int approaching = 0;
     for (int n = 0; n < 2000; ++n) {
         const double h = P.kernel.h();
@@ -247,26 +297,20 @@ TEST(SphPairTerms, SymmetricFormEqualsReferenceForBothSides) {
         do {
             dx = u(-2 * h, 2 * h), dy = u(-2 * h, 2 * h), dz = u(-2 * h, 2 * h);
             r = std::sqrt(dx * dx + dy * dy + dz * dz);
-        } while (r >= 2 * h || r < 1e-3 * h);
-        const cmd::sph::PairView a{u(990, 1010), u(0, 2e4), u(0.9, 1.1), u(-1, 1), u(-1, 1), u(-1, 1)};
-        const cmd::sph::PairView b{u(990, 1010), u(0, 2e4), u(0.9, 1.1), u(-1, 1), u(-1, 1), u(-1, 1)};
-        const bool a_fluid = true, b_fluid = n % 3 != 0;
-        const double beta_a = b_fluid ? 1.0 : u(1, 1.5), beta_b = 1.0;
+        } while (r >= 1.99 * h || r < 1e-2 * h);
+        const Side a{u(990, 1010), u(0, 2e4), u(0.9, 1.1), u(-1, 1), u(-1, 1), u(-1, 1)};
+        const Side b{u(990, 1010), u(0, 2e4), u(0.9, 1.1), u(-1, 1), u(-1, 1), u(-1, 1)};
+        const bool b_fluid = n % 3 != 0;
+        const double beta_a = b_fluid ? 1.0 : u(1, 1.5);
         approaching += (a.vx - b.vx) * dx + (a.vy - b.vy) * dy + (a.vz - b.vz) * dz < 0;
-        // Reference, each side on its own (b a boundary particle: only its continuity).
-        cmd::sph::FluidRates ra, rb;
-        cmd::sph::iact_fluid(P, r, dx, dy, dz, a, b, b_fluid, beta_a * (a.vx - b.vx), beta_a * (a.vy - b.vy),
-                             beta_a * (a.vz - b.vz), ra);
-        if (b_fluid)
-            cmd::sph::iact_fluid(P, r, -dx, -dy, -dz, b, a, a_fluid, b.vx - a.vx, b.vy - a.vy, b.vz - a.vz, rb);
-        else
-            rb.drho = cmd::sph::iact_boundary(P, r, -dx, -dy, -dz, b, a);
-        // The symmetric form.
+        const SpecRates ra = spec_side(P, dx, dy, dz, a, b, b_fluid, beta_a);
+        // A boundary particle b gets its continuity only (dynamic boundary, Crespo et al. 2007).
+        const SpecRates rb = spec_side(P, -dx, -dy, -dz, b, a, b_fluid, 1.0);
         double F, W;
-        cmd::sph::kernel_F_W(r, 1.0 / P.kernel.h(), P.kernel.W(0), F, W);
+        P.kernel.F_W(r, F, W);
         cmd::sph::FluidPairTerms ta, tb;
         cmd::sph::iact_fluid_pair<true, true>(P, r * r, F, W, dx, dy, dz, a.vx - b.vx, a.vy - b.vy, a.vz - b.vz,
-                                              beta_a, beta_b, a.rho, b.rho, cmd::sph::pair_invariants(a.rho, a.p),
+                                              beta_a, 1.0, a.rho, b.rho, cmd::sph::pair_invariants(a.rho, a.p),
                                               cmd::sph::pair_invariants(b.rho, b.p), a.mass, b.mass, 1.0,
                                               b_fluid ? 1.0 : 0.0, ta, tb);
         auto cmp = [&](double got, double want, double scale) {
@@ -280,8 +324,18 @@ TEST(SphPairTerms, SymmetricFormEqualsReferenceForBothSides) {
         if (b_fluid) {
             cmp(tb.ax, rb.ax, sb), cmp(tb.ay, rb.ay, sb), cmp(tb.az, rb.az, sb);
             cmp(tb.ux, rb.ux, std::abs(rb.ux) + 1e-12);
+            // m_a dv_a/dt + m_b dv_b/dt = 0: pressure, viscosity and Pi_ab are antisymmetric.
+            for (double m : {a.mass * ta.ax + b.mass * tb.ax, a.mass * ta.ay + b.mass * tb.ay,
+                             a.mass * ta.az + b.mass * tb.az})
+                worst_momentum = std::max(worst_momentum, std::abs(m) / (a.mass * sa));
+        } else {
+            EXPECT_EQ(tb.ax, 0.0);  // a boundary particle's motion is prescribed
+            EXPECT_EQ(tb.az, 0.0);
+            EXPECT_EQ(tb.ux, 0.0);
         }
     }
     EXPECT_GT(approaching, 500);  // artificial viscosity acted on many pairs
-    EXPECT_LT(worst, 1e-12) << "largest relative difference";
+    // The central difference of W is exact to about (1e-5 h)^2 W''' / 6 relative to W' (and W'' jumps at q = 1).
+    EXPECT_LT(worst, 1e-6) << "largest relative difference from SPEC 10's equations";
+    EXPECT_LT(worst_momentum, 1e-14) << "momentum is conserved pair by pair";
 }

@@ -17,8 +17,8 @@
 #include "cmdhub/h5.hpp"
 #include "cmdhub/particle_file.hpp"
 #include "cmdhub/report.hpp"
-#include "hazard_recorder.hpp"
-#include "run.hpp"
+#include "hazard/hazard_recorder.hpp"
+#include "run/run.hpp"
 #include "sph_test_util.hpp"
 
 namespace fs = std::filesystem;

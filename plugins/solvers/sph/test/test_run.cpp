@@ -13,7 +13,7 @@
 #include "cmdhub/error.hpp"
 #include "cmdhub/particle_file.hpp"
 #include "cmdhub/report.hpp"
-#include "run.hpp"
+#include "run/run.hpp"
 #include "sph_test_util.hpp"
 
 namespace fs = std::filesystem;

@@ -14,7 +14,7 @@
 #include <cstdlib>
 #include <limits>
 
-#include "pressure_sensor.hpp"
+#include "hazard/pressure_sensor.hpp"
 #include "sph_test_util.hpp"
 
 namespace {

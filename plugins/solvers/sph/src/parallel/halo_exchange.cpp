@@ -1,4 +1,4 @@
-#include "halo_exchange.hpp"
+#include "parallel/halo_exchange.hpp"
 
 
 #include <cstring>
@@ -7,7 +7,7 @@ namespace cmd::sph {
 
 void HaloPlan::build(const ParticleSet& p, const TreeDecomposition& d, const Periodicity& per, double reach,
                      const Communicator& comm) {
-    comm_ = &comm;
+    comm_ = comm;
     const int P = comm.size(), me = comm.rank();
     send_.assign(static_cast<std::size_t>(P), {});
     for (int a = 0; a < 3; ++a) period_[a] = per.periodic[a] ? per.hi[a] - per.lo[a] : 0.0;
@@ -64,9 +64,9 @@ void HaloPlan::transfer(std::size_t rb, Pack&& pack, Unpack&& unpack) const {
             pack(e.index, e.shift[0] * period_[0], e.shift[1] * period_[1], e.shift[2] * period_[2], o);
             o += rb;
         }
-        if (static_cast<int>(r) != comm_->rank()) bytes_sent_ += counts[r];
+        if (static_cast<int>(r) != comm_.rank()) bytes_sent_ += counts[r];
     }
-    const std::vector<char> in = comm_->exchange(send_buffer_, counts, nullptr);
+    const std::vector<char> in = comm_.exchange(send_buffer_, counts, nullptr);
     for (std::size_t k = 0; k * rb < in.size(); ++k) unpack(k, in.data() + k * rb);
 }
 

@@ -11,9 +11,9 @@
 #include <cstdint>
 #include <vector>
 
-#include "../particle_set.hpp"
-#include "communicator.hpp"
-#include "tree_decomposition.hpp"
+#include "simulation/particle_set.hpp"
+#include "parallel/communicator.hpp"
+#include "parallel/tree_decomposition.hpp"
 
 namespace cmd::sph {
 
@@ -46,7 +46,7 @@ private:
     template <class Pack, class Unpack>
     void transfer(std::size_t record_bytes, Pack&& pack, Unpack&& unpack) const;
 
-    const Communicator* comm_ = nullptr;
+    Communicator comm_;  // a copy (a small value): the plan never refers to its builder
     std::array<double, 3> period_{};
     std::vector<std::vector<Entry>> send_;  // per destination rank (own rank: periodic images)
     std::vector<int> recv_count_;           // per source rank

@@ -1,4 +1,4 @@
-#include "particle_migration.hpp"
+#include "parallel/particle_migration.hpp"
 
 
 #include <stdexcept>

@@ -4,9 +4,9 @@
 // rank order. The particle set must hold no ghosts.
 #include <cstddef>
 
-#include "../particle_set.hpp"
-#include "communicator.hpp"
-#include "tree_decomposition.hpp"
+#include "simulation/particle_set.hpp"
+#include "parallel/communicator.hpp"
+#include "parallel/tree_decomposition.hpp"
 
 namespace cmd::sph {
 

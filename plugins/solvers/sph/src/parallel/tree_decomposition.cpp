@@ -1,4 +1,4 @@
-#include "tree_decomposition.hpp"
+#include "parallel/tree_decomposition.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -10,8 +10,8 @@
 #include <cstdint>
 #include <vector>
 
-#include "../particle_set.hpp"
-#include "communicator.hpp"
+#include "simulation/particle_set.hpp"
+#include "parallel/communicator.hpp"
 
 namespace cmd::sph {
 

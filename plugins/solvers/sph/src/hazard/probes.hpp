@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "parallel/communicator.hpp"
-#include "particle_set.hpp"
+#include "simulation/particle_set.hpp"
 
 namespace cmd::sph {
 

@@ -20,10 +20,10 @@
 #include <cstdint>
 #include <vector>
 
-#include "cell_list.hpp"
-#include "cubic_spline_kernel.hpp"
+#include "neighbours/cell_list.hpp"
+#include "scheme/cubic_spline_kernel.hpp"
 #include "parallel/communicator.hpp"
-#include "particle_set.hpp"
+#include "simulation/particle_set.hpp"
 
 namespace cmd::sph {
 

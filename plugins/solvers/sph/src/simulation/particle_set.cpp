@@ -1,4 +1,4 @@
-#include "particle_set.hpp"
+#include "simulation/particle_set.hpp"
 
 #include <cstring>
 #include <stdexcept>

@@ -1,4 +1,4 @@
-#include "case_config.hpp"
+#include "run/case_config.hpp"
 
 #include <cmath>
 #include <sstream>

@@ -37,12 +37,12 @@
 
 #include "cmdhub/dataset.hpp"
 
-#include "building_forces.hpp"
-#include "case_config.hpp"
-#include "hazard_maps.hpp"
+#include "hazard/building_forces.hpp"
+#include "run/case_config.hpp"
+#include "hazard/hazard_maps.hpp"
 #include "parallel/communicator.hpp"
-#include "probes.hpp"
-#include "simulation.hpp"
+#include "hazard/probes.hpp"
+#include "simulation/simulation.hpp"
 
 namespace cmd::sph {
 

@@ -30,7 +30,7 @@
 #include "cmdhub/grid.hpp"
 
 #include "parallel/communicator.hpp"
-#include "particle_set.hpp"
+#include "simulation/particle_set.hpp"
 
 namespace cmd::sph {
 

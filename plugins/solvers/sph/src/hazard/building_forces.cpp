@@ -1,4 +1,6 @@
-#include "building_forces.hpp"
+#include "hazard/building_forces.hpp"
+
+#include "scheme/hydro_iact.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -42,15 +44,17 @@ std::vector<double> local_building_forces(const ParticleSet& P, const CellList& 
         if (it == ids.end() || *it != P.group[i]) continue;
         const std::size_t b = static_cast<std::size_t>(it - ids.begin());
         const double xi = P.x[i], yi = P.y[i], zi = P.z[i];
-        const double pi = P.p[i] / (P.rho[i] * P.rho[i]);
+        const PairInvariants inv_i = pair_invariants(P.rho[i], P.p[i]);
         double fx = 0, fy = 0, fz = 0;
         cells.for_each_candidate(i, [&](std::size_t j) {
             if (P.kind[j] != kFluid) return;
             const double dx = xi - P.x[j], dy = yi - P.y[j], dz = zi - P.z[j];
             const double r2 = dx * dx + dy * dy + dz * dz;
             if (r2 >= s2) return;
-            // -m_i m_j (p_i/rho_i^2 + p_j/rho_j^2) F(r) r_ij (Monaghan 1994 eq. 2.5, reaction)
-            const double s = -P.mass[i] * P.mass[j] * (pi + P.p[j] / (P.rho[j] * P.rho[j])) * kernel.F(std::sqrt(r2));
+            // The reaction of the pressure term on fluid particle j (Monaghan 1994 eq. 2.5):
+            // m_i m_j (-(p_i/rho_i^2 + p_j/rho_j^2) F(r)) r_ij.
+            const double s = P.mass[i] * P.mass[j] *
+                             pressure_pair_factor(inv_i, pair_invariants(P.rho[j], P.p[j]), kernel.F(std::sqrt(r2)));
             fx += s * dx;
             fy += s * dy;
             fz += s * dz;

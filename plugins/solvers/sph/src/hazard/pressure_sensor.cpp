@@ -1,4 +1,4 @@
-#include "pressure_sensor.hpp"
+#include "hazard/pressure_sensor.hpp"
 
 #include <cmath>
 #include <vector>

@@ -5,10 +5,10 @@
 // over the fluid particles within the kernel support (0 where there is none).
 // The Shepard denominator corrects the kernel's truncation at the wall, so the
 // point may lie on the wall face itself.
-#include "cubic_spline_kernel.hpp"
+#include "scheme/cubic_spline_kernel.hpp"
 #include "parallel/communicator.hpp"
 #include "cmdhub/particle_file.hpp"
-#include "particle_set.hpp"
+#include "simulation/particle_set.hpp"
 
 namespace cmd::sph {
 

@@ -1,4 +1,4 @@
-#include "hazard_maps.hpp"
+#include "hazard/hazard_maps.hpp"
 
 #include <algorithm>
 #include <cmath>

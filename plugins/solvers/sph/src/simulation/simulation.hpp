@@ -1,10 +1,11 @@
 #pragma once
-// The weakly compressible SPH scheme of SPEC 10: state, the loops that visit
-// particle pairs (physics in hydro_iact.hpp), the Monaghan (1994)
-// predictor-corrector, open sides and the fault checks. On several ranks each
-// holds the particles of its part of the TreeDecomposition plus a halo of
-// ghosts (parallel/); a rank's own periodic images are ghosts of the same
-// halo. Output and scheduling live in run.cpp.
+// The weakly compressible SPH scheme of SPEC 10: state (simulation.cpp), the
+// loop that visits particle pairs (pair_loop.cpp; physics in
+// scheme/hydro_iact.hpp), the Monaghan (1994) predictor-corrector
+// (time_step.cpp), open sides and the fault checks (domain.cpp). On several
+// ranks each holds the particles of its part of the TreeDecomposition plus a
+// halo of ghosts (parallel/); a rank's own periodic images are ghosts of the
+// same halo. Output and scheduling live in run/.
 #include <algorithm>
 #include <array>
 #include <cstdint>
@@ -14,14 +15,15 @@
 #include "cmdhub/error.hpp"
 #include "cmdhub/particle_file.hpp"
 
-#include "case_config.hpp"
-#include "cell_list.hpp"
-#include "hydro_iact.hpp"
+#include "neighbours/cell_list.hpp"
 #include "parallel/communicator.hpp"
 #include "parallel/halo_exchange.hpp"
 #include "parallel/particle_migration.hpp"
 #include "parallel/tree_decomposition.hpp"
-#include "particle_set.hpp"
+#include "run/case_config.hpp"
+#include "scheme/equation_of_state.hpp"
+#include "scheme/hydro_iact.hpp"
+#include "simulation/particle_set.hpp"
 
 namespace cmd::sph {
 
@@ -31,8 +33,6 @@ class SolverFault : public Error {
 public:
     using Error::Error;
 };
-
-double viscous_lattice_sum(const CubicSplineKernel& k, double d0, double eta2, int dim);
 
 // Where a run starts from: the model, or a checkpoint's state. On several
 // ranks `particles` is this rank's share (any share: the start migrates them).
@@ -55,6 +55,9 @@ class Simulation {
 public:
     // Collective over `comm` (default: serial, one rank, no MPI).
     Simulation(const CaseConfig& cfg, StartState start, Communicator comm = {});
+    // One state per run: the halo plan refers to the communicator it holds.
+    Simulation(const Simulation&) = delete;
+    Simulation& operator=(const Simulation&) = delete;
 
     // One predictor-corrector step. Collective. Throws SolverFault on every rank.
     void step();

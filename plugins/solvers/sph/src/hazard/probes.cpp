@@ -1,4 +1,4 @@
-#include "probes.hpp"
+#include "hazard/probes.hpp"
 
 #include <algorithm>
 #include <cctype>

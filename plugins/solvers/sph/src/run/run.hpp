@@ -1,13 +1,14 @@
 #pragma once
-// A whole run: start state (model or checkpoint), the time loop, snapshots
-// with their XDMF series, checkpoints, progress lines, and the report.
+// A whole run: start state (model or checkpoint: checkpoint.hpp), the time
+// loop, snapshots and checkpoints (run_output.hpp), progress lines and the
+// report (run_summary.hpp).
 #include <filesystem>
 #include <functional>
 
 #include "cmdhub/report.hpp"
 
-#include "case_config.hpp"
-#include "simulation.hpp"
+#include "run/case_config.hpp"
+#include "simulation/simulation.hpp"
 
 namespace cmd::sph {
 
@@ -19,10 +20,6 @@ struct RunPaths {
 
 // Optional observer, called after every step (tests sample the state here).
 using StepObserver = std::function<void(const Simulation&)>;
-
-// Reads the start state: the model, or the checkpoint named by restart.from;
-// on several ranks, this rank's share of its particles.
-StartState load_start(const CaseConfig& cfg, const std::filesystem::path& model, const Communicator& comm = {});
 
 // Runs the case on the ranks of `comm` (collective); returns 0. Throws Error
 // on every rank alike (a SolverFault's message also names the last good

@@ -1,0 +1,31 @@
+#pragma once
+// The pair loop's cheap first steps (simulation/pair_loop.cpp): the
+// single-precision test of a cell row's candidates, and the square roots of
+// a neighbour list. Portable loops (candidate_filter.cpp) and, on x86-64,
+// AVX-512 versions (candidate_filter_x86.cpp), chosen by simd_path().
+#include <cstddef>
+#include <cstdint>
+
+namespace cmd::sph {
+
+struct CandidateKernels {
+    // Candidates sorted [b, e) of a cell list (float positions sx, sy, sz
+    // relative to its origin) against a particle at (x, y, z): appends the
+    // sorted indices with r^2 < s2 to `out` (room for e - b + 16), returns
+    // how many. With `tag`, candidates whose tag is not 0 are left out.
+    std::size_t (*filter)(const float* sx, const float* sy, const float* sz, const float* tag, std::size_t b,
+                          std::size_t e, float x, float y, float z, float s2, std::uint32_t* out);
+    // r[k] = sqrt(r2[k]), correctly rounded (as std::sqrt), k < n; room for n + 16.
+    void (*sqrt_all)(const double* r2, double* r, std::size_t n);
+};
+
+// For the process's simd_path().
+const CandidateKernels& candidate_kernels();
+
+// The copies (for tests and the x86 file).
+extern const CandidateKernels kPortableCandidateKernels;
+#if CMDHUB_SPH_X86_KERNELS
+extern const CandidateKernels kAvx512CandidateKernels;
+#endif
+
+}  // namespace cmd::sph

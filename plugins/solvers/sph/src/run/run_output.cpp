@@ -1,0 +1,119 @@
+#include "run/run_output.hpp"
+
+#include <cstdio>
+#include <fstream>
+
+#include "cmdhub/atomic_output.hpp"
+#include "cmdhub/error.hpp"
+
+namespace fs = std::filesystem;
+
+namespace cmd::sph {
+
+namespace {
+std::string snapshot_name(std::int64_t k) {
+    char b[32];
+    std::snprintf(b, sizeof b, "snap_%06lld.h5", static_cast<long long>(k));
+    return b;
+}
+
+ParticleAttributes attributes_of(const Simulation& sim) {
+    ParticleAttributes a;
+    a.d0 = sim.d0();
+    a.smoothing_length = sim.h();
+    a.time = sim.time();
+    a.step = sim.step_count();
+    return a;
+}
+}  // namespace
+
+RunOutput::RunOutput(const fs::path& folder, const Communicator& comm, const CheckpointMeta* restart)
+    : out_(folder), comm_(comm) {
+    on_root([&] {
+        std::error_code ec;
+        fs::create_directories(out_ / "snapshots", ec);
+        if (ec) throw Error((out_ / "snapshots").string() + ": cannot create the output folder: " + ec.message());
+    });
+    if (restart) {
+        // Earlier snapshots are listed again when the run continues in the same folder.
+        std::error_code ec;
+        if (fs::equivalent(restart->file.parent_path(), out_, ec)) series_ = restart->snapshots;
+    }
+    last_snapshot_ = series_.empty() ? "" : (out_ / series_.back().h5_name).string();
+    snap_index_ = static_cast<std::int64_t>(series_.size());
+}
+
+void RunOutput::on_root(const std::function<void()>& f) const {
+    std::string err;
+    if (comm_.rank() == 0) {
+        try {
+            f();
+        } catch (const std::exception& e) {
+            err = e.what();
+        }
+    }
+    err = comm_.first_error(err);
+    if (!err.empty()) throw Error(err);
+}
+
+// Particle files: every rank writing its slice (parallel HDF5).
+std::size_t RunOutput::write_particles(const Simulation& sim, const fs::path& file) const {
+    if (comm_.serial()) {
+        ParticleData d = sim.particles();
+        write_particle_file(file, d, attributes_of(sim));
+        return d.size();
+    }
+    return write_particle_file_collective(file, sim.particles(), attributes_of(sim), comm_.comm_f());
+}
+
+void RunOutput::snapshot(const Simulation& sim) {
+    const std::string name = snapshot_name(snap_index_++);
+    const fs::path file = out_ / "snapshots" / name;
+    const std::size_t n = write_particles(sim, file);
+    series_.push_back({sim.time(), "snapshots/" + name, n});
+    on_root([&] { write_xdmf_series(series_file(), series_, true); });
+    last_snapshot_ = file.string();
+}
+
+void RunOutput::checkpoint(const Simulation& sim, HazardRecorder& hazard, std::int64_t next_snapshot,
+                           std::int64_t next_checkpoint) {
+    char b[48];
+    std::snprintf(b, sizeof b, "checkpoint_%09lld.h5", static_cast<long long>(sim.step_count()));
+    write_particles(sim, out_ / b);
+    const auto counts = comm_.allgather(sim.state().n_local);
+    CheckpointRecord rec;
+    rec.particles = b;
+    rec.next_snapshot = next_snapshot;
+    rec.next_checkpoint = next_checkpoint;
+    rec.snapshots = &series_;
+    if (hazard.active()) {
+        char h[64];
+        std::snprintf(h, sizeof h, "hazard_checkpoint_%09lld.h5", static_cast<long long>(sim.step_count()));
+        rec.hazard = h;
+        on_root([&] {
+            hazard.save(out_ / rec.hazard);
+            hazard.finish(out_);
+        });
+    }
+    const std::string text = checkpoint_json(sim, rec, counts);
+    on_root([&] {
+        AtomicOutput ao;
+        auto tmp = ao.add(out_ / "checkpoint.json");
+        std::ofstream f(tmp);
+        f << text;
+        f.close();
+        if (!f) throw Error((out_ / "checkpoint.json").string() + ": cannot write");
+        ao.commit();
+        // The previous checkpoint is no longer referenced.
+        if (!last_checkpoint_.empty() && last_checkpoint_ != rec.particles) {
+            fs::remove(out_ / last_checkpoint_);
+            fs::remove(out_ / (last_checkpoint_ + ".xmf"));  // its sidecar (write_particle_file)
+        }
+        if (!last_hazard_checkpoint_.empty() && last_hazard_checkpoint_ != rec.hazard)
+            fs::remove(out_ / last_hazard_checkpoint_);
+    });
+    last_checkpoint_ = rec.particles;
+    last_hazard_checkpoint_ = rec.hazard;
+}
+
+}  // namespace cmd::sph

@@ -1,0 +1,400 @@
+// The pair loop (Simulation::compute_rates): every pair of particles within
+// the kernel support, visited once in cell order, with the pair physics of
+// scheme/hydro_iact.hpp evaluated by vectorised loops over each particle's
+// neighbour list.
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "neighbours/candidate_filter.hpp"
+#include "simulation/simd_path.hpp"
+#include "simulation/simulation.hpp"
+#include "simulation/simulation_detail.hpp"
+
+namespace cmd::sph {
+
+using detail::Timed;
+
+void Simulation::PairScratch::grow(std::size_t n) {
+    if (n <= capacity) return;
+    capacity = std::max<std::size_t>(n + 16, 2 * capacity);
+    j.resize(capacity);
+    idx.resize(capacity);
+    cand.resize(capacity);
+    r2f.resize(capacity);
+    for (auto* v : {&dx, &dy, &dz, &r2, &r, &beta_a, &beta_b, &fluid,
+                    &ta_drho, &ta_ax, &ta_ay, &ta_az, &ta_ux, &ta_uy, &ta_uz, &tb_drho, &tb_ax, &tb_ay, &tb_az,
+                    &tb_ux, &tb_uy, &tb_uz})
+        v->resize(capacity);
+}
+
+namespace {
+
+// The neighbours b of one particle a, as contiguous arrays (PairScratch).
+// idx: the neighbours' particle indices; vx .. m: the particles' arrays (read
+// through idx); dx .. r, beta_a, beta_b, fluid: per neighbour.
+struct NeighbourList {
+    std::size_t n;
+    const std::uint32_t* idx;
+    const double *dx, *dy, *dz, *r2, *r, *vx, *vy, *vz, *beta_a, *beta_b, *rho, *inv_p, *inv_r, *m, *fluid;
+    double *ta_drho, *ta_ax, *ta_ay, *ta_az, *ta_ux, *ta_uy, *ta_uz;
+    double *tb_drho, *tb_ax, *tb_ay, *tb_az, *tb_ux, *tb_uy, *tb_uz;
+};
+
+// Particle a's own fields.
+struct PairSelf {
+    double vx, vy, vz, rho, mass, fluid;
+    PairInvariants inv;
+};
+
+// The pair terms of particle a with each of its listed neighbours, both
+// sides: a loop without branches over contiguous arrays, which the compiler
+// vectorises.
+template <bool AV, bool DD, bool Walls>
+[[gnu::always_inline]] inline void pair_terms(const HydroParams& P, PairSelf a,
+                                             const NeighbourList& L) {
+    const double* __restrict dx = L.dx; const double* __restrict dy = L.dy; const double* __restrict dz = L.dz;
+    const double* __restrict r2 = L.r2; const double* __restrict r = L.r;
+    const double* __restrict vx = L.vx; const double* __restrict vy = L.vy; const double* __restrict vz = L.vz;
+    const double* __restrict ba = L.beta_a; const double* __restrict bb = L.beta_b;
+    const double* __restrict rho = L.rho; const double* __restrict ip = L.inv_p;
+    const double* __restrict ir = L.inv_r; const double* __restrict m = L.m; const double* __restrict fl = L.fluid;
+    double* __restrict a_drho = L.ta_drho; double* __restrict a_ax = L.ta_ax; double* __restrict a_ay = L.ta_ay;
+    double* __restrict a_az = L.ta_az; double* __restrict a_ux = L.ta_ux; double* __restrict a_uy = L.ta_uy;
+    double* __restrict a_uz = L.ta_uz;
+    double* __restrict b_drho = L.tb_drho; double* __restrict b_ax = L.tb_ax; double* __restrict b_ay = L.tb_ay;
+    double* __restrict b_az = L.tb_az; double* __restrict b_ux = L.tb_ux; double* __restrict b_uy = L.tb_uy;
+    double* __restrict b_uz = L.tb_uz;
+    const HydroParams Pl = P;  // a local copy: its fields are loop invariants
+    const std::size_t n = L.n;
+    const double a_rho = a.rho, a_mass = a.mass, a_fluid = a.fluid, a_vx = a.vx, a_vy = a.vy, a_vz = a.vz;
+    const std::uint32_t* __restrict id = L.idx;
+    const PairInvariants a_inv = a.inv;
+#pragma GCC ivdep
+    for (std::size_t k = 0; k < n; ++k) {
+        double F, W;
+        Pl.kernel.F_W(r[k], F, W);
+        FluidPairTerms ta, tb;
+        const std::uint32_t b = id[k];
+        iact_fluid_pair<AV, DD>(Pl, r2[k], F, W, dx[k], dy[k], dz[k], a_vx - vx[b], a_vy - vy[b], a_vz - vz[b],
+                                Walls ? ba[k] : 1.0, Walls ? bb[k] : 1.0, a_rho, rho[b], a_inv,
+                                PairInvariants{ip[b], ir[b]}, a_mass, m[b], a_fluid, fl[k], ta, tb);
+        a_drho[k] = ta.drho; a_ax[k] = ta.ax; a_ay[k] = ta.ay; a_az[k] = ta.az;
+        a_ux[k] = ta.ux; a_uy[k] = ta.uy; a_uz[k] = ta.uz;
+        b_drho[k] = tb.drho; b_ax[k] = tb.ax; b_ay[k] = tb.ay; b_az[k] = tb.az;
+        b_ux[k] = tb.ux; b_uy[k] = tb.uy; b_uz[k] = tb.uz;
+    }
+}
+
+// The ISA copies of pair_terms (simd_path.hpp): the same source compiled
+// for the baseline and, on x86-64, for AVX2 and AVX-512; always_inline
+// makes each copy inline the physics for its own ISA.
+using PairTermsFn = void (*)(const HydroParams&, PairSelf, const NeighbourList&);
+template <bool AV, bool DD, bool Walls>
+void pair_terms_portable(const HydroParams& P, PairSelf a, const NeighbourList& L) {
+    pair_terms<AV, DD, Walls>(P, a, L);
+}
+#if CMDHUB_SPH_X86_KERNELS
+template <bool AV, bool DD, bool Walls>
+__attribute__((target("avx2"))) void pair_terms_avx2(const HydroParams& P, PairSelf a,
+                                                     const NeighbourList& L) {
+    pair_terms<AV, DD, Walls>(P, a, L);
+}
+template <bool AV, bool DD, bool Walls>
+__attribute__((target("avx512f,prefer-vector-width=512"))) void pair_terms_avx512(const HydroParams& P, PairSelf a,
+                                                                                  const NeighbourList& L) {
+    pair_terms<AV, DD, Walls>(P, a, L);
+}
+#endif
+
+template <bool AV, bool DD, bool Walls>
+PairTermsFn pair_terms_for(SimdPath path) {
+#if CMDHUB_SPH_X86_KERNELS
+    if (path == SimdPath::Avx512) return pair_terms_avx512<AV, DD, Walls>;
+    if (path == SimdPath::Avx2) return pair_terms_avx2<AV, DD, Walls>;
+#endif
+    (void)path;
+    return pair_terms_portable<AV, DD, Walls>;
+}
+
+// The copy for these options (artificial viscosity, density diffusion, Morris walls).
+PairTermsFn pick_pair_terms(bool av, bool dd, bool walls) {
+    const SimdPath s = simd_path();
+    switch ((av ? 4 : 0) + (dd ? 2 : 0) + (walls ? 1 : 0)) {
+    case 0: return pair_terms_for<false, false, false>(s);
+    case 1: return pair_terms_for<false, false, true>(s);
+    case 2: return pair_terms_for<false, true, false>(s);
+    case 3: return pair_terms_for<false, true, true>(s);
+    case 4: return pair_terms_for<true, false, false>(s);
+    case 5: return pair_terms_for<true, false, true>(s);
+    case 6: return pair_terms_for<true, true, false>(s);
+    default: return pair_terms_for<true, true, true>(s);
+    }
+}
+
+// The rate arrays of the local particles.
+struct Rates {
+    double *drho, *ax, *ay, *az, *ux, *uy, *uz;
+};
+
+// Adds neighbour k's terms (L.tb_*) to the rates of particle to[k], k < n. The
+// indices of one list are distinct but for the discarded ghost slot, so the
+// loop has no dependence that matters (ivdep) and vectorises (gather, add,
+// scatter); each particle gets one addition per list, in the same order as a
+// scalar loop.
+template <int>
+[[gnu::always_inline]] inline void add_terms_t(const Rates& R, const std::uint32_t* to, const NeighbourList& L,
+                                               std::size_t n) {
+    double* __restrict drho = R.drho; double* __restrict ax = R.ax; double* __restrict ay = R.ay;
+    double* __restrict az = R.az; double* __restrict ux = R.ux; double* __restrict uy = R.uy;
+    double* __restrict uz = R.uz;
+    const double* __restrict t_drho = L.tb_drho; const double* __restrict t_ax = L.tb_ax;
+    const double* __restrict t_ay = L.tb_ay; const double* __restrict t_az = L.tb_az;
+    const double* __restrict t_ux = L.tb_ux; const double* __restrict t_uy = L.tb_uy;
+    const double* __restrict t_uz = L.tb_uz;
+#pragma GCC ivdep
+    for (std::size_t k = 0; k < n; ++k) {
+        const std::uint32_t b = to[k];
+        drho[b] += t_drho[k];
+        ax[b] += t_ax[k];
+        ay[b] += t_ay[k];
+        az[b] += t_az[k];
+        ux[b] += t_ux[k];
+        uy[b] += t_uy[k];
+        uz[b] += t_uz[k];
+    }
+}
+using AddTermsFn = void (*)(const Rates&, const std::uint32_t*, const NeighbourList&, std::size_t);
+void add_terms_portable(const Rates& R, const std::uint32_t* to, const NeighbourList& L, std::size_t n) {
+    add_terms_t<0>(R, to, L, n);
+}
+#if CMDHUB_SPH_X86_KERNELS
+__attribute__((target("avx512f"))) void add_terms_avx512(const Rates& R, const std::uint32_t* to,
+                                                         const NeighbourList& L, std::size_t n) {
+    add_terms_t<0>(R, to, L, n);
+}
+#endif
+AddTermsFn pick_add_terms() {
+#if CMDHUB_SPH_X86_KERNELS
+    if (simd_path() == SimdPath::Avx512) return add_terms_avx512;
+#endif
+    return add_terms_portable;
+}
+
+// Sum of a[0 .. n) in a fixed order: 4 interleaved partial sums.
+inline double sum_terms(const double* a, std::size_t n) {
+    double s[4] = {0, 0, 0, 0};
+    std::size_t k = 0;
+    for (; k + 4 <= n; k += 4)
+        for (int l = 0; l < 4; ++l) s[l] += a[k + l];
+    for (int l = 0; k < n; ++k, ++l) s[l] += a[k];
+    return (s[0] + s[1]) + (s[2] + s[3]);
+}
+
+}  // namespace
+
+// The pair loop (the symmetric form): every pair of particles within 2h is
+// visited once, from the one earlier in cell order (the rest of its own cell
+// and the 13 cells after it), and gives both particles their terms; a pair
+// with a ghost gives only the local particle its terms (the ghost's rank
+// evaluates the pair for its own side), a pair of two ghosts is skipped. Per
+// particle a: (1) candidates of the cell rows after it tested in single
+// precision; (2) the exact test in double, with the neighbours' fields
+// gathered into contiguous arrays; (3) the pair terms computed by a
+// vectorised loop (hydro_iact.hpp iact_fluid_pair); (4) a's sum in a fixed
+// order, the neighbours' terms added to theirs in list order. Pairs of two
+// boundary particles with the same velocity (their terms are exactly 0) are
+// not evaluated.
+void Simulation::compute_rates() {
+    const bool av = hp_.av_alpha > 0, dd = hp_.delta > 0, walls = !walls_.empty();
+    walls ? compute_rates_t<true>(av, dd) : compute_rates_t<false>(av, dd);
+}
+
+template <bool Walls>
+void Simulation::compute_rates_t(bool av, bool dd) {
+    const std::size_t n = parts_.n_local, nt = parts_.size();
+    const double s2 = support_ * support_;
+    const ParticleSet& P = parts_;
+    // Per-pass invariants of every particle, ghosts included; the sums, zeroed.
+    p_over_rho2_.resize(nt);
+    inv_rho_.resize(nt);
+    for (std::size_t i = 0; i < nt; ++i) {
+        const PairInvariants v = pair_invariants(P.rho[i], P.p[i]);
+        p_over_rho2_[i] = v.p_over_rho2;
+        inv_rho_[i] = v.inv_rho;
+    }
+    // Local particles' sums, and one slot (n) that takes the discarded terms of ghosts.
+    for (auto* v : {&ax_, &ay_, &az_, &drho_, &ux_, &uy_, &uz_}) v->assign(n + 1, 0.0);
+    const CellList& C = cells_;
+    const double cs = C.cell_size();
+    const double* lo = C.origin();
+    const long NX = long(C.nx()), NY = long(C.ny()), NZ = long(C.nz());
+    if (C.reach_cells() != 1) throw std::logic_error("Simulation::compute_rates: cells smaller than the support");
+    const std::uint32_t* start = C.starts();
+    const std::uint32_t* sorted = C.sorted().data();
+    const double *X = P.x.data(), *Y = P.y.data(), *Z = P.z.data();
+    const double *VX = P.vx.data(), *VY = P.vy.data(), *VZ = P.vz.data(), *RHO = P.rho.data();
+    const double *MASS = P.mass.data(), *PR = p_over_rho2_.data(), *IR = inv_rho_.data();
+    const std::uint8_t* KIND = P.kind.data();
+    const std::int32_t* WALL = P.wall.data();
+    double *AX = ax_.data(), *AY = ay_.data(), *AZ = az_.data(), *DRHO = drho_.data();
+    double *UX = ux_.data(), *UY = uy_.data(), *UZ = uz_.data();
+    PairScratch& S = scratch_;
+    std::uint64_t pairs = 0;
+    // The copies of the vectorised kernels for this CPU (simd_path.hpp) and these options.
+    const PairTermsFn pair_terms_fn = pick_pair_terms(av, dd, Walls);
+    const AddTermsFn add_terms = pick_add_terms();
+    const CandidateKernels& K = candidate_kernels();
+
+    // The single-precision first test keeps every pair within the support
+    // plus a bound on the rounding of the float positions (relative to the
+    // cell-list origin, so at most the extent times 2^-24 each, 2 per
+    // difference, sqrt(3) per distance, times 4 for safety).
+    const double extent = cs * double(std::max({NX, NY, NZ}));
+    const double rf = support_ + 4.0 * 2.0 * std::sqrt(3.0) * extent * std::ldexp(1.0, -24) + 1e-30;
+    const float s2f = static_cast<float>(rf * rf) * (1.0f + 1e-6f);
+    const float *SX = C.sx(), *SY = C.sy(), *SZ = C.sz();
+    // Fixed boundary particles (boundary, velocity exactly 0), in cell order.
+    fixed_tag_.resize(nt);
+    for (std::size_t t = 0; t < nt; ++t) {
+        const std::uint32_t i = sorted[t];
+        fixed_tag_[t] = KIND[i] != kFluid && VX[i] == 0.0 && VY[i] == 0.0 && VZ[i] == 0.0 ? 1.0f : 0.0f;
+    }
+    const float* TAG = fixed_tag_.data();
+    // The rows of cells after the current cell (half of the 26 around it):
+    // [row_b, row_e) in the sorted arrays; row 0 (the rest of this cell and
+    // the next in x) starts after the particle itself.
+    std::size_t row_b[8], row_e[8], nrows = 0;
+    auto rows_of_cell = [&](std::size_t c) {
+        const long ci = long(c) % NX, cj = (long(c) / NX) % NY, ck = long(c) / (NX * NY);
+        const long a = std::max(ci - 1, 0L), b = std::min(ci + 1, NX - 1);
+        auto row = [&](long k, long j) { return (std::size_t(k) * std::size_t(NY) + std::size_t(j)) * std::size_t(NX); };
+        row_b[0] = start[c];
+        row_e[0] = start[row(ck, cj) + std::size_t(b) + 1];
+        nrows = 1;
+        std::size_t len = row_e[0] - row_b[0];
+        auto add = [&](long k, long j) {
+            const std::size_t sb = start[row(k, j) + std::size_t(a)], e = start[row(k, j) + std::size_t(b) + 1];
+            if (e > sb) row_b[nrows] = sb, row_e[nrows] = e, ++nrows, len += e - sb;
+        };
+        if (cj + 1 < NY) add(ck, cj + 1);
+        if (ck + 1 < NZ)
+            for (long j = std::max(cj - 1, 0L); j <= std::min(cj + 1, NY - 1); ++j) add(ck + 1, j);
+        S.grow(len + 16);
+    };
+    auto beta_of = [&](std::size_t f, std::size_t wb) {
+        // Morris et al. (1997) no-slip for fluid particle f and boundary particle wb
+        // of a wall: v_fb = beta (v_f - v_wall), beta = min(beta_max, 1 + d_B / d_A),
+        // their beta_max = 1.5.
+        const Wall& w = walls_[static_cast<std::size_t>(WALL[wb])];
+        const double dA = (X[f] - w.point[0]) * w.normal[0] + (Y[f] - w.point[1]) * w.normal[1] +
+                          (Z[f] - w.point[2]) * w.normal[2];
+        const double dB = -((X[wb] - w.point[0]) * w.normal[0] + (Y[wb] - w.point[1]) * w.normal[1] +
+                            (Z[wb] - w.point[2]) * w.normal[2]);
+        const double bmax = cfg_.no_slip_beta_max;
+        return dA > 0 ? std::min(bmax, 1.0 + std::max(dB, 0.0) / dA) : bmax;
+    };
+
+    Timed timed(times_.density_forces);
+    for (std::size_t c = 0; c < C.num_cells(); ++c) {
+        if (C.begin(c) == C.end(c)) continue;
+        rows_of_cell(c);
+        for (std::size_t sa = C.begin(c); sa < C.end(c); ++sa) {
+            const std::size_t a = sorted[sa];
+            const bool la = a < n;
+            const bool fa = KIND[a] == kFluid;
+            row_b[0] = sa + 1;
+            // (1) candidates.
+            const double xa = X[a], ya = Y[a], za = Z[a];
+            const float xf = static_cast<float>(xa - lo[0]), yf = static_cast<float>(ya - lo[1]),
+                        zf = static_cast<float>(za - lo[2]);
+            std::uint32_t* cand = S.cand.data();
+            std::size_t mc = 0;
+            // A fixed boundary particle leaves out the fixed ones (nothing between them).
+            const float* tag = TAG[sa] != 0.0f ? TAG : nullptr;
+            for (std::size_t q = 0; q < nrows; ++q)
+                if (row_e[q] > row_b[q])
+                    mc += K.filter(SX, SY, SZ, tag, row_b[q], row_e[q], xf, yf, zf, s2f, cand + mc);
+            // (2) the exact test and the neighbours' fields.
+            std::uint32_t* __restrict ob = S.j.data();      // where b's terms go
+            std::uint32_t* __restrict oidx = S.idx.data();  // b
+            double* __restrict odx = S.dx.data();
+            double* __restrict ody = S.dy.data();
+            double* __restrict odz = S.dz.data();
+            double* __restrict or2 = S.r2.data();
+            double* __restrict ofl = S.fluid.data();
+            double* __restrict oba = S.beta_a.data();
+            double* __restrict obb = S.beta_b.data();
+            const double vxa = VX[a], vya = VY[a], vza = VZ[a];
+            std::size_t m = 0, counted = 0;
+            for (std::size_t t = 0; t < mc; ++t) {
+                const std::uint32_t b = sorted[cand[t]];
+                const double dx = xa - X[b], dy = ya - Y[b], dz = za - Z[b];
+                const double r2 = dx * dx + dy * dy + dz * dz;
+                const bool lb = b < n;
+                ob[m] = lb ? b : std::uint32_t(n);  // a ghost's terms go to the discarded slot
+                oidx[m] = b;
+                odx[m] = dx;
+                ody[m] = dy;
+                odz[m] = dz;
+                or2[m] = r2;
+                const double vx = vxa - VX[b], vy = vya - VY[b], vz = vza - VZ[b];
+                const bool fb = KIND[b] == kFluid;
+                ofl[m] = fb ? 1.0 : 0.0;
+                if constexpr (Walls) {
+                    double ba = 1.0, bb = 1.0;
+                    if (fa && !fb && WALL[b] >= 0) ba = beta_of(a, b);
+                    if (fb && !fa && WALL[a] >= 0) bb = beta_of(b, a);
+                    oba[m] = ba;
+                    obb[m] = bb;
+                }
+                // Two boundary particles moving together (e.g. both fixed) give each
+                // other exactly nothing (continuity only, v_ab = 0): not evaluated.
+                const bool nothing = !fa & !fb & (vx == 0.0) & (vy == 0.0) & (vz == 0.0);
+                const bool keep = (r2 < s2) & (la | lb) & !nothing;
+                m += keep;
+                counted += keep ? std::size_t(la) + std::size_t(lb) : 0;
+            }
+            pairs += counted;
+            if (m == 0) continue;
+            K.sqrt_all(S.r2.data(), S.r.data(), m);
+            // (3) the pair terms.
+            const NeighbourList L{m, S.idx.data(),
+                                  S.dx.data(), S.dy.data(), S.dz.data(), S.r2.data(), S.r.data(),
+                                  VX, VY, VZ, S.beta_a.data(), S.beta_b.data(),
+                                  RHO, PR, IR, MASS, S.fluid.data(),
+                                  S.ta_drho.data(), S.ta_ax.data(), S.ta_ay.data(), S.ta_az.data(),
+                                  S.ta_ux.data(), S.ta_uy.data(), S.ta_uz.data(),
+                                  S.tb_drho.data(), S.tb_ax.data(), S.tb_ay.data(), S.tb_az.data(),
+                                  S.tb_ux.data(), S.tb_uy.data(), S.tb_uz.data()};
+            pair_terms_fn(hp_,
+                            PairSelf{vxa, vya, vza, RHO[a], MASS[a], fa ? 1.0 : 0.0, PairInvariants{PR[a], IR[a]}}, L);
+            // (4) the sums (ghosts' terms land in slot n, discarded).
+            const Rates sums{DRHO, AX, AY, AZ, UX, UY, UZ};
+            add_terms(sums, ob, L, m);
+            if (la) {
+                DRHO[a] += sum_terms(L.ta_drho, m);
+                AX[a] += sum_terms(L.ta_ax, m);
+                AY[a] += sum_terms(L.ta_ay, m);
+                AZ[a] += sum_terms(L.ta_az, m);
+                UX[a] += sum_terms(L.ta_ux, m);
+                UY[a] += sum_terms(L.ta_uy, m);
+                UZ[a] += sum_terms(L.ta_uz, m);
+            }
+        }
+    }
+    // Gravity and body force on fluid particles; boundary particles: continuity only.
+    for (std::size_t i = 0; i < n; ++i) {
+        if (KIND[i] == kFluid) {
+            AX[i] += g_[0] + body_[0];
+            AY[i] += g_[1] + body_[1];
+            AZ[i] += g_[2] + body_[2];
+        } else {
+            AX[i] = AY[i] = AZ[i] = 0;
+            UX[i] = UY[i] = UZ[i] = 0;
+        }
+    }
+    times_.pairs += pairs;
+}
+
+}  // namespace cmd::sph

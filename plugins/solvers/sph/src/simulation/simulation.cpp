@@ -1,0 +1,324 @@
+// The Simulation's construction and initial state (the model or a
+// checkpoint, the domain box, boundary groups, the hydrostatic start, the
+// decomposition), its totals over the ranks, and the halo.
+#include "simulation/simulation.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <type_traits>
+
+#include "scheme/lattice_sums.hpp"
+#include "simulation/simulation_detail.hpp"
+
+namespace cmd::sph {
+
+using detail::fmt;
+using detail::kAxis;
+
+Simulation::Simulation(const CaseConfig& cfg, StartState start, Communicator comm)
+    : cfg_(cfg), comm_(std::move(comm)) {
+    const ParticleData& m = start.particles;
+    d0_ = start.d0;
+    if (!(d0_ > 0)) throw InputError("model: particle spacing d0 is missing or not positive");
+    if (comm_.sum(static_cast<std::uint64_t>(m.size())) == 0) throw InputError("model: no particles");
+    const int dim = cfg_.dimensions;
+    const double h = cfg_.h_factor * d0_;
+    hp_.kernel = CubicSplineKernel(h, dim);
+    hp_.nu = cfg_.nu;
+    hp_.c0 = cfg_.sound_speed();
+    hp_.eta2 = 0.01 * h * h;
+    hp_.xsph_epsilon = cfg_.xsph_epsilon;
+    hp_.av_alpha = cfg_.artificial_viscosity;
+    hp_.delta = cfg_.density_diffusion;
+    eos_ = {cfg_.rho0, hp_.c0, cfg_.gamma};
+    hp_.delta_hydrostatic = cfg_.density_diffusion_hydrostatic;
+    hp_.gx = cfg_.gravity[0], hp_.gy = cfg_.gravity[1], hp_.gz = cfg_.gravity[2];
+    hp_.rho0 = cfg_.rho0, hp_.tait_B = eos_.B(), hp_.gamma = cfg_.gamma;
+    lattice_factor_ = cfg_.viscosity_lattice_sheared ? viscous_lattice_sum_sheared(hp_.kernel, d0_, hp_.eta2, dim)
+                                                     : viscous_lattice_sum(hp_.kernel, d0_, hp_.eta2, dim);
+    if (cfg_.viscosity_lattice_correction) hp_.nu = cfg_.nu / lattice_factor_;
+    support_ = 2.0 * h;
+    cell_size_ = cfg_.cell_factor * h;
+    dt_fixed_ = cfg_.dt > 0 ? cfg_.dt : cfg_.alpha * d0_ / hp_.c0;
+    dt_ = dt_fixed_;
+    time_ = start.time;
+    step_ = start.step;
+    // Removal counts are per rank and summed: the run's so far start on rank 0.
+    removed_fluid_ = comm_.rank() == 0 ? start.removed_fluid : 0;
+    removed_boundary_ = comm_.rank() == 0 ? start.removed_boundary : 0;
+    for (int a = 0; a < 3; ++a) {
+        g_[a] = cfg_.gravity[a];
+        body_[a] = cfg_.body_force[a];
+    }
+    periodic_ = cfg_.is_periodic;
+    open_ = cfg_.is_open;
+
+    const std::size_t n = m.size();
+    parts_.resize(n);
+    const double mass = dim == 2 ? cfg_.rho0 * d0_ * d0_ : cfg_.rho0 * d0_ * d0_ * d0_;
+    // Checks of single particles: every rank checks its share, all agree on the first error.
+    std::string bad;
+    const double y_plane = comm_.min(n ? m.y[0] : std::numeric_limits<double>::infinity());
+    for (std::size_t i = 0; i < n && bad.empty(); ++i) {
+        parts_.x[i] = m.x[i];
+        parts_.y[i] = m.y[i];
+        parts_.z[i] = m.z[i];
+        parts_.kind[i] = m.kind[i];
+        parts_.group[i] = m.group[i];
+        parts_.id[i] = m.id[i];
+        parts_.mass[i] = mass;
+        parts_.wall[i] = -1;
+        if (m.kind[i] != kFluid && m.kind[i] != kBoundary)
+            bad = "model: particle id " + std::to_string(m.id[i]) + " has kind " + std::to_string(int(m.kind[i])) +
+                  " (0 fluid, 1 boundary)";
+        else if (dim == 2 && m.y[i] != y_plane)
+            bad = "model: sph.dimensions = 2 needs every particle at the same y; particle id " +
+                  std::to_string(m.id[i]) + " is at y = " + fmt(m.y[i]);
+    }
+    bad = comm_.first_error(bad);
+    if (!bad.empty()) throw InputError(bad);
+
+    // The domain box: given, from the checkpoint, or the model's bounds.
+    std::vector<double> bmin(3, std::numeric_limits<double>::infinity()), bmax(3, -bmin[0]);
+    for (int a = 0; a < 3; ++a) {
+        const auto& c = a == 0 ? m.x : a == 1 ? m.y : m.z;
+        if (c.empty()) continue;
+        bmin[a] = *std::min_element(c.begin(), c.end());
+        bmax[a] = *std::max_element(c.begin(), c.end());
+    }
+    comm_.min(bmin);
+    comm_.max(bmax);
+    for (int a = 0; a < 3; ++a) {
+        const double margin = periodic_[a] ? 0.5 * d0_ : 10.0 * h;
+        lo_[a] = bmin[a] - margin;
+        hi_[a] = bmax[a] + margin;
+        if (dim == 2 && a == 1) {
+            // No bounds across a 2D model's plane (finite, so that checkpoints' JSON holds them).
+            lo_[a] = -std::numeric_limits<double>::max();
+            hi_[a] = std::numeric_limits<double>::max();
+        }
+    }
+    if (start.from_checkpoint && start.domain_min.size() == 3 && start.domain_max.size() == 3) {
+        for (int a = 0; a < 3; ++a) lo_[a] = start.domain_min[a], hi_[a] = start.domain_max[a];
+    } else {
+        if (!cfg_.min.empty()) for (int a = 0; a < 3; ++a) lo_[a] = cfg_.min[a];
+        if (!cfg_.max.empty()) for (int a = 0; a < 3; ++a) hi_[a] = cfg_.max[a];
+    }
+    for (int a = 0; a < 3; ++a)
+        if (periodic_[a] && hi_[a] - lo_[a] < support_)
+            throw OptionError(std::string("sph: domain.periodic: the period along ") + kAxis[a] + " (" +
+                              fmt(hi_[a] - lo_[a]) + " m) is shorter than the kernel support 2h = " +
+                              fmt(support_) + " m");
+
+    // Boundary groups: prescribed velocity and Morris walls.
+    std::map<std::int32_t, std::int32_t> wall_of_group;
+    for (const auto& [g, b] : cfg_.groups)
+        if (b.has_wall) {
+            wall_of_group[g] = static_cast<std::int32_t>(walls_.size());
+            walls_.push_back({b.wall_point, b.wall_normal});
+        }
+    for (const auto& [g, b] : cfg_.groups) {
+        bool found = false;
+        for (std::size_t i = 0; i < n && !found; ++i)
+            found = parts_.kind[i] == kBoundary && parts_.group[i] == g;
+        if (comm_.sum(static_cast<std::uint64_t>(found)) == 0)
+            throw OptionError("sph: boundary." + std::to_string(g) +
+                              ": the model has no boundary particles in group " + std::to_string(g));
+    }
+
+    const bool have_fields = m.has_solver_fields() && m.density.size() == n && m.vx.size() == n;
+    std::map<std::int32_t, double> top;  // per fluid group, along -g
+    const double gnorm = std::sqrt(g_[0] * g_[0] + g_[1] * g_[1] + g_[2] * g_[2]);
+    auto height = [&](std::size_t i) {
+        return gnorm > 0 ? -(g_[0] * parts_.x[i] + g_[1] * parts_.y[i] + g_[2] * parts_.z[i]) / gnorm : 0.0;
+    };
+    for (std::size_t i = 0; i < n; ++i)
+        if (parts_.kind[i] == kFluid) {
+            auto it = top.find(parts_.group[i]);
+            const double hgt = height(i) + 0.5 * d0_;
+            if (it == top.end()) top[parts_.group[i]] = hgt;
+            else it->second = std::max(it->second, hgt);
+        }
+    if (!comm_.serial()) {
+        // Fluid groups are small numbers (1, 2, ...): their tops as one vector over the ranks.
+        std::int64_t gmax = -1;
+        for (const auto& [g, t] : top) gmax = std::max<std::int64_t>(gmax, g);
+        gmax = comm_.max(gmax);
+        if (gmax > 1000000) throw InputError("model: fluid group numbers above 1000000 are not supported");
+        std::vector<double> tops(static_cast<std::size_t>(std::max<std::int64_t>(gmax + 1, 0)),
+                                 -std::numeric_limits<double>::infinity());
+        for (const auto& [g, t] : top)
+            if (g >= 0) tops[static_cast<std::size_t>(g)] = t;
+        comm_.max(tops);
+        top.clear();
+        for (std::size_t g = 0; g < tops.size(); ++g)
+            if (tops[g] > -std::numeric_limits<double>::infinity()) top[static_cast<std::int32_t>(g)] = tops[g];
+    }
+    const bool hydro = !have_fields && cfg_.hydrostatic_start && gnorm > 0;
+    for (std::size_t i = 0; i < n; ++i) {
+        const bool fluid = parts_.kind[i] == kFluid;
+        if (have_fields) {
+            parts_.vx[i] = m.vx[i];
+            parts_.vy[i] = m.vy[i];
+            parts_.vz[i] = m.vz[i];
+            parts_.rho[i] = m.density[i];
+        } else {
+            parts_.vx[i] = parts_.vy[i] = parts_.vz[i] = 0;
+            double rho = cfg_.rho0;
+            if (hydro) {
+                // Hydrostatic start: p = rho0 |g| depth, rho from the inverse Tait
+                // equation (boundary particles: below, once their neighbours are known).
+                if (fluid) rho = eos_.density(cfg_.rho0 * gnorm * std::max(0.0, top[parts_.group[i]] - height(i)));
+            }
+            parts_.rho[i] = rho;
+        }
+        if (!fluid) {
+            auto it = cfg_.groups.find(parts_.group[i]);
+            if (it != cfg_.groups.end()) {
+                parts_.vx[i] = it->second.velocity[0];
+                parts_.vy[i] = it->second.velocity[1];
+                parts_.vz[i] = it->second.velocity[2];
+                auto w = wall_of_group.find(parts_.group[i]);
+                if (w != wall_of_group.end()) parts_.wall[i] = w->second;
+            } else {
+                parts_.vx[i] = parts_.vy[i] = parts_.vz[i] = 0;
+            }
+        }
+    }
+    // The decomposition: the checkpoint's when the rank count is the same, else a new one.
+    cut_axes_ = dim == 2 ? std::array<int, 2>{0, 2} : std::array<int, 2>{0, 1};
+    const bool saved_tree = start.tree_parts == comm_.size() && !start.tree.empty();
+    if (saved_tree)
+        tree_ = TreeDecomposition::from_numbers(start.tree, comm_.size());
+    else if (comm_.size() > 1)
+        tree_ = TreeDecomposition::build(parts_, cut_axes_, comm_);
+    migration_bytes_ += ParticleSet::record_bytes() * migrate_particles(parts_, tree_, comm_);
+
+    if (hydro) {
+        // A boundary particle takes the hydrostatic density of the fluid body of
+        // its nearest fluid particle within the kernel support, and rho0 when no
+        // fluid is that near (a dry floor or wall has no water above it). The
+        // halo brings the fluid of neighbouring parts.
+        build_neighbours();
+        for (std::size_t i = 0; i < parts_.n_local; ++i) {
+            if (parts_.kind[i] == kFluid) continue;
+            double best = support_ * support_, t = -std::numeric_limits<double>::infinity();
+            cells_.for_each_candidate(i, [&](std::size_t j) {
+                if (parts_.kind[j] != kFluid) return;
+                const double dx = parts_.x[i] - parts_.x[j], dy = parts_.y[i] - parts_.y[j],
+                             dz = parts_.z[i] - parts_.z[j];
+                const double r2 = dx * dx + dy * dy + dz * dz;
+                if (r2 < best) best = r2, t = top[parts_.group[j]];
+            });
+            parts_.rho[i] = eos_.density(cfg_.rho0 * gnorm * std::max(0.0, t - height(i)));
+        }
+        parts_.clear_ghosts();
+    }
+    apply_eos(0, parts_.n_local);
+    check_faults();
+    if (!start.from_checkpoint && cfg_.reorder_every > 0) reorder_by_cell();
+    update_totals();
+    // A saved tree is judged by the ratio alone; a new one by what it reached.
+    balance_after_rebalance_ = saved_tree ? 1.0 : totals_.balance;
+}
+
+double Simulation::local_max_speed() const {
+    double m2 = 0;
+    for (std::size_t i = 0; i < parts_.n_local; ++i)
+        if (parts_.kind[i] == kFluid)
+            m2 = std::max(m2, parts_.vx[i] * parts_.vx[i] + parts_.vy[i] * parts_.vy[i] +
+                                  parts_.vz[i] * parts_.vz[i]);
+    return std::sqrt(m2);
+}
+
+std::size_t Simulation::local_fluid_count() const {
+    std::size_t c = 0;
+    for (std::size_t i = 0; i < parts_.n_local; ++i) c += parts_.kind[i] == kFluid;
+    return c;
+}
+
+void Simulation::update_totals() {
+    const auto fluid = comm_.allgather(local_fluid_count());
+    std::vector<std::uint64_t> v{parts_.n_local, removed_fluid_, removed_boundary_};
+    comm_.sum(v);
+    std::uint64_t nf = 0, lo = fluid[0], hi = fluid[0];
+    for (auto f : fluid) nf += f, lo = std::min(lo, f), hi = std::max(hi, f);
+    totals_.fluid = nf;
+    totals_.boundary = v[0] - nf;
+    totals_.removed_fluid = v[1];
+    totals_.removed_boundary = v[2];
+    totals_.max_speed = comm_.max(local_max_speed());
+    totals_.balance = hi > 0 ? static_cast<double>(lo) / static_cast<double>(hi) : 1.0;
+}
+
+void Simulation::migrate_and_balance() {
+    migration_bytes_ += ParticleSet::record_bytes() * migrate_particles(parts_, tree_, comm_);
+    update_totals();
+    if (comm_.size() == 1 || totals_.balance >= cfg_.rebalance_ratio) return;
+    // Re-balance (SPEC 11) when R = min n_i / max n_j < R0; when the last
+    // re-balance could not reach R0 itself (too few particles to share finely),
+    // only once the balance is worse than it left it, or 100 steps later.
+    if (balance_after_rebalance_ < cfg_.rebalance_ratio && totals_.balance >= balance_after_rebalance_ &&
+        step_ - last_rebalance_step_ < 100)
+        return;
+    tree_ = TreeDecomposition::build(parts_, cut_axes_, comm_);
+    migration_bytes_ += ParticleSet::record_bytes() * migrate_particles(parts_, tree_, comm_);
+    update_totals();
+    ++rebalances_;
+    last_rebalance_step_ = step_;
+    balance_after_rebalance_ = totals_.balance;
+}
+
+double Simulation::bytes_per_particle() const {
+    const double n = static_cast<double>(std::max<std::size_t>(parts_.n_local, 1));
+    auto cap = [](const auto& v) {
+        return static_cast<double>(v.capacity() * sizeof(typename std::decay_t<decltype(v)>::value_type));
+    };
+    double b = static_cast<double>(parts_.bytes_per_particle()) * static_cast<double>(parts_.n_local + ghosts_peak_);
+    for (const auto* v : {&x0_, &y0_, &z0_, &vx0_, &vy0_, &vz0_, &rho0_, &ax_, &ay_, &az_, &drho_, &ux_, &uy_, &uz_,
+                          &p_over_rho2_, &inv_rho_})
+        b += cap(*v);
+    b += cap(fixed_tag_);
+    b += static_cast<double>(cells_.bytes());
+    const PairScratch& S = scratch_;
+    b += cap(S.j) + cap(S.idx) + cap(S.cand) + cap(S.r2f);
+    for (const auto* v : {&S.dx, &S.dy, &S.dz, &S.r2, &S.r, &S.beta_a, &S.beta_b, &S.fluid, &S.ta_drho, &S.ta_ax, &S.ta_ay, &S.ta_az, &S.ta_ux,
+                          &S.ta_uy, &S.ta_uz, &S.tb_drho, &S.tb_ax, &S.tb_ay, &S.tb_az, &S.tb_ux, &S.tb_uy, &S.tb_uz})
+        b += cap(*v);
+    return b / n;
+}
+
+void Simulation::build_halo(double reach) {
+    parts_.clear_ghosts();
+    Periodicity per;
+    per.periodic = periodic_;
+    per.lo = lo_;
+    per.hi = hi_;
+    const std::uint64_t before = halo_.bytes_sent();
+    halo_.build(parts_, tree_, per, reach, comm_);
+    halo_.exchange(parts_);
+    halo_bytes_ += halo_.bytes_sent() - before;
+    halo_reach_ = reach;
+    ghosts_peak_ = std::max(ghosts_peak_, parts_.n_ghost());
+}
+
+void Simulation::build_neighbours() {
+    build_halo(support_);
+    cells_.build(parts_.x.data(), parts_.y.data(), parts_.z.data(), parts_.size(), pair_cell_size(), support_);
+}
+
+ParticleData Simulation::particles() const {
+    const ParticleSet& P = parts_;
+    ParticleData d;
+    const std::size_t n = P.n_local;
+    auto take = [n](const auto& v) { return std::vector(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(n)); };
+    d.x = take(P.x); d.y = take(P.y); d.z = take(P.z);
+    d.kind = take(P.kind); d.id = take(P.id); d.group = take(P.group);
+    d.vx = take(P.vx); d.vy = take(P.vy); d.vz = take(P.vz);
+    d.density = take(P.rho); d.pressure = take(P.p);
+    return d;
+}
+
+}  // namespace cmd::sph

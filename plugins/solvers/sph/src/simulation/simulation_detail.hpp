@@ -1,0 +1,33 @@
+#pragma once
+// Small pieces the Simulation's source files share (not part of its interface).
+#include <sstream>
+#include <string>
+
+#include "cmdhub/report.hpp"
+
+namespace cmd::sph::detail {
+
+// Adds the seconds of its lifetime to `total` (Simulation::StepTimes).
+class Timed {
+public:
+    explicit Timed(double& total) : total_(total) {}
+    ~Timed() { total_ += clock_.seconds(); }
+    Timed(const Timed&) = delete;
+    Timed& operator=(const Timed&) = delete;
+private:
+    double& total_;
+    cmd::Stopwatch clock_;
+};
+
+// A number in a message, 6 significant digits.
+inline std::string fmt(double v) {
+    std::ostringstream o;
+    o.precision(6);
+    o << v;
+    return o.str();
+}
+
+inline const char* const kSide[6] = {"x-", "x+", "y-", "y+", "z-", "z+"};
+inline const char* const kAxis[3] = {"x", "y", "z"};
+
+}  // namespace cmd::sph::detail

@@ -1,0 +1,144 @@
+// The time step: the Monaghan (1994) predictor-corrector around two pair
+// loops, the time step's limits, the equation of state.
+#include <algorithm>
+#include <cmath>
+#include <optional>
+
+#include "simulation/simulation.hpp"
+#include "simulation/simulation_detail.hpp"
+
+namespace cmd::sph {
+
+using detail::fmt;
+using detail::Timed;
+
+void Simulation::apply_eos(std::size_t begin, std::size_t end) {
+    for (std::size_t i = begin; i < end; ++i) parts_.p[i] = eos_.pressure(parts_.rho[i]);
+}
+
+void Simulation::choose_dt() {
+    dt_ = dt_fixed_;
+    if (!cfg_.adaptive) return;
+    // Force and viscous limits (Monaghan 1992 eq. 9.1's force term; Morris
+    // et al. 1997 eq. 11) can only shorten the fixed step.
+    double amax = 0;
+    for (std::size_t i = 0; i < parts_.n_local; ++i)
+        if (parts_.kind[i] == kFluid)
+            amax = std::max(amax, std::sqrt(ax_[i] * ax_[i] + ay_[i] * ay_[i] + az_[i] * az_[i]));
+    amax = comm_.max(amax);
+    const double h = hp_.kernel.h();
+    if (amax > 0) dt_ = std::min(dt_, 0.25 * std::sqrt(h / amax));
+    if (cfg_.nu > 0) dt_ = std::min(dt_, 0.125 * h * h / cfg_.nu);
+    const double vmax = comm_.max(local_max_speed());
+    dt_ = std::min(dt_, cfg_.alpha * h / (hp_.c0 + vmax));
+}
+
+void Simulation::step() {
+    const std::size_t n = parts_.n_local;
+    std::optional<Timed> timed(std::in_place, times_.integration);
+    auto save = [n](std::vector<double>& dst, const std::vector<double>& src) {
+        dst.assign(src.begin(), src.begin() + static_cast<std::ptrdiff_t>(n));
+    };
+    save(x0_, parts_.x); save(y0_, parts_.y); save(z0_, parts_.z);
+    save(vx0_, parts_.vx); save(vy0_, parts_.vy); save(vz0_, parts_.vz);
+    save(rho0_, parts_.rho);
+    for (auto* v : {&ax_, &ay_, &az_, &drho_, &ux_, &uy_, &uz_}) v->resize(n);
+
+    // One halo plan for both force evaluations of the step: the kernel support
+    // plus twice the farthest a particle moves by the half step (|v + u| dt/2,
+    // XSPH's |u| being below about 2 eps |v|). Checked after the predictor.
+    double vmax = 0;
+    for (std::size_t i = 0; i < n; ++i)
+        vmax = std::max(vmax, std::sqrt(parts_.vx[i] * parts_.vx[i] + parts_.vy[i] * parts_.vy[i] +
+                                        parts_.vz[i] * parts_.vz[i]));
+    timed.reset();
+    {
+        Timed t(times_.communication);
+        vmax = comm_.max(vmax);
+        build_halo(support_ + 2.0 * 0.5 * dt_fixed_ * (1.0 + 2.0 * cfg_.xsph_epsilon) * vmax);
+    }
+    {
+        Timed t(times_.neighbours);
+        cells_.build(parts_.x.data(), parts_.y.data(), parts_.z.data(), parts_.size(), pair_cell_size(), support_);
+    }
+
+    // Monaghan (1994): f* = f^n + dt/2 F(f^n), then f^{n+1} = 2 f** - f^n
+    // with f** = f^n + dt/2 F(f*), i.e. f^{n+1} = f^n + dt F(f*).
+    compute_rates();
+    timed.emplace(times_.integration);
+    choose_dt();
+    if (cfg_.adaptive && dt_ < cfg_.dt_min) {
+        std::size_t worst = 0;
+        double amax = -1;
+        for (std::size_t i = 0; i < n; ++i)
+            if (parts_.kind[i] == kFluid) {
+                const double a = ax_[i] * ax_[i] + ay_[i] * ay_[i] + az_[i] * az_[i];
+                if (a > amax) amax = a, worst = i;
+            }
+        const double all = comm_.max(amax);
+        std::string msg;
+        if (amax >= 0 && amax == all)
+            msg = fault_text(worst, "time step " + fmt(dt_) + " s fell below time.dt_min = " + fmt(cfg_.dt_min) +
+                                        " s (largest acceleration " + fmt(std::sqrt(amax)) + " m/s^2 here)");
+        throw SolverFault(comm_.first_error(msg));
+    }
+    for (int stage = 0; stage < 2; ++stage) {
+        const double k = stage == 0 ? 0.5 * dt_ : dt_;
+        for (std::size_t i = 0; i < n; ++i) {
+            if (parts_.kind[i] == kFluid) {
+                parts_.x[i] = x0_[i] + k * (parts_.vx[i] + ux_[i]);
+                parts_.y[i] = y0_[i] + k * (parts_.vy[i] + uy_[i]);
+                parts_.z[i] = z0_[i] + k * (parts_.vz[i] + uz_[i]);
+                parts_.vx[i] = vx0_[i] + k * ax_[i];
+                parts_.vy[i] = vy0_[i] + k * ay_[i];
+                parts_.vz[i] = vz0_[i] + k * az_[i];
+            } else {
+                // Prescribed motion: constant velocity per group.
+                parts_.x[i] = x0_[i] + k * vx0_[i];
+                parts_.y[i] = y0_[i] + k * vy0_[i];
+                parts_.z[i] = z0_[i] + k * vz0_[i];
+            }
+            parts_.rho[i] = rho0_[i] + k * drho_[i];
+        }
+        apply_eos(0, n);
+        if (stage == 0) {
+            double d2 = 0;
+            for (std::size_t i = 0; i < n; ++i) {
+                const double dx = parts_.x[i] - x0_[i], dy = parts_.y[i] - y0_[i], dz = parts_.z[i] - z0_[i];
+                d2 = std::max(d2, dx * dx + dy * dy + dz * dz);
+            }
+            timed.reset();
+            {
+                Timed t(times_.communication);
+                const double moved = comm_.max(std::sqrt(d2));
+                if (support_ + 2.0 * moved <= halo_reach_) {
+                    halo_.update(parts_);
+                } else {
+                    build_halo(support_);  // moved farther than planned: a new plan from x*
+                }
+            }
+            {
+                Timed t(times_.neighbours);
+                cells_.build(parts_.x.data(), parts_.y.data(), parts_.z.data(), parts_.size(), pair_cell_size(), support_);
+            }
+            compute_rates();
+            timed.emplace(times_.integration);
+        }
+    }
+    parts_.clear_ghosts();
+    time_ += dt_;
+    ++step_;
+    wrap_and_remove();
+    timed.reset();
+    {
+        Timed t(times_.communication);
+        check_faults();
+        migrate_and_balance();
+    }
+    if (cfg_.reorder_every > 0 && step_ % cfg_.reorder_every == 0) {
+        Timed t(times_.neighbours);
+        reorder_by_cell();
+    }
+}
+
+}  // namespace cmd::sph
