@@ -1,4 +1,5 @@
 cmd_add_test(NAME sph_kernel_test SOURCES test_kernel.cpp LIBRARIES cmd_sph_engine cmd_sph_validation)
+cmd_add_test(NAME sph_boundary_test SOURCES test_boundary.cpp LIBRARIES cmd_sph_engine cmd_sph_validation)
 cmd_add_test(NAME sph_channel_test SOURCES test_channel.cpp LIBRARIES cmd_sph_engine cmd_sph_validation)
 cmd_add_test(NAME sph_channel_long_test SOURCES test_channel_long.cpp LIBRARIES cmd_sph_engine cmd_sph_validation
              LABELS long TIMEOUT 3000)

@@ -103,12 +103,27 @@ TEST(SphWallPressureLong, FirstImpactAgainstLobovskyFine) {
 }
 #endif
 
-// Exploration: SPH_LOB_PER_H and SPH_LOB_KEY / SPH_LOB_VALUE.
+// Exploration: SPH_LOB_PER_H, and case keys as SPH_LOB_KV="key=value;key=value".
 TEST(SphWallPressure, DISABLED_Explore) {
     const char* n = std::getenv("SPH_LOB_PER_H");
-    const char* k = std::getenv("SPH_LOB_KEY");
-    const char* v = std::getenv("SPH_LOB_VALUE");
     std::vector<std::pair<std::string, std::string>> extra;
-    if (k && v) extra.push_back({k, v});
-    compare(run_lobovsky(n ? std::atoi(n) : 30, 6.0, extra));
+    if (const char* kv = std::getenv("SPH_LOB_KV")) {
+        std::string s = kv;
+        for (std::size_t b = 0; b < s.size();) {
+            std::size_t e = s.find(';', b);
+            if (e == std::string::npos) e = s.size();
+            const std::string item = s.substr(b, e - b);
+            const std::size_t q = item.find('=');
+            if (q != std::string::npos) extra.push_back({item.substr(0, q), item.substr(q + 1)});
+            b = e + 1;
+        }
+    }
+    const auto r = run_lobovsky(n ? std::atoi(n) : 30, 6.0, extra);
+    compare(r);
+    if (const char* dump = std::getenv("SPH_LOB_DUMP")) {  // T, p1, p3, p4 per step
+        FILE* f = std::fopen(dump, "w");
+        for (std::size_t i = 0; f && i < r[0].size(); ++i)
+            std::fprintf(f, "%.5f,%.4f,%.4f,%.4f\n", r[0][i].T, r[0][i].Z, r[1][i].Z, r[2][i].Z);
+        if (f) std::fclose(f);
+    }
 }

@@ -7,6 +7,24 @@
 
 namespace cmd::sph {
 
+namespace {
+// The boundary particles' normals (the particle file's /particles/normal):
+// the vector to the nearest point of the fluid side, here the box [lo, hi]
+// (infinite bounds where the side is open or periodic).
+void set_box_normals(ParticleData& p, const double lo[3], const double hi[3]) {
+    const std::size_t n = p.size();
+    p.normal_x.assign(n, 0.0), p.normal_y.assign(n, 0.0), p.normal_z.assign(n, 0.0);
+    for (std::size_t i = 0; i < n; ++i) {
+        if (p.kind[i] != kBoundary) continue;
+        const double c[3] = {p.x[i], p.y[i], p.z[i]};
+        double v[3];
+        for (int a = 0; a < 3; ++a) v[a] = std::clamp(c[a], lo[a], hi[a]) - c[a];
+        p.normal_x[i] = v[0], p.normal_y[i] = v[1], p.normal_z[i] = v[2];
+    }
+}
+constexpr double kInf = std::numeric_limits<double>::infinity();
+}  // namespace
+
 ParticleData channel_model(double d0, double L, int nx, int ny, int layers) {
     ParticleData p;
     const int nz = static_cast<int>(std::lround(L / d0));
@@ -19,6 +37,10 @@ ParticleData channel_model(double d0, double L, int nx, int ny, int layers) {
                 else if (k >= nz) p.push(x, y, z, kBoundary, id++, kTopPlate);
                 else p.push(x, y, z, kFluid, id++, kFluidBody);
             }
+    // Each plate's particles face the channel between z = 0 and L.
+    p.normal_x.assign(p.size(), 0.0), p.normal_y.assign(p.size(), 0.0), p.normal_z.assign(p.size(), 0.0);
+    for (std::size_t i = 0; i < p.size(); ++i)
+        if (p.kind[i] == kBoundary) p.normal_z[i] = (p.z[i] < 0 ? 0.0 : L) - p.z[i];
     return p;
 }
 
@@ -42,6 +64,9 @@ ParticleData tank_model(const TankSpec& s) {
                     p.push(x, y, z, kFluid, id++, kFluidBody);
                 }
             }
+    const bool y_walls = !two_d && s.walls_y;
+    const double lo[3] = {0, y_walls ? 0.0 : -kInf, 0}, hi[3] = {s.nx * s.d0, y_walls ? s.ny * s.d0 : kInf, kInf};
+    set_box_normals(p, lo, hi);
     return p;
 }
 
@@ -62,6 +87,8 @@ static ParticleData tank_model_bcc(const TankSpec& s) {
                     if (!inside) p.push(x, y, z, kBoundary, id++, kTankWalls);
                     else if (i < s.fx && k < s.fz && j < s.fy) p.push(x, y, z, kFluid, id++, kFluidBody);
                 }
+    const double lo[3] = {0, s.walls_y ? 0.0 : -kInf, 0}, hi[3] = {s.nx * a, s.walls_y ? s.ny * a : kInf, kInf};
+    set_box_normals(p, lo, hi);
     return p;
 }
 

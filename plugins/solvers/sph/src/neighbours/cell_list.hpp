@@ -5,6 +5,7 @@
 // cell or one of the 26 around it; with smaller cells (`reach` > cell size)
 // in the (2 R + 1)^3 cells around it, R = ceil(reach / cell size), which
 // gives fewer candidates per neighbour (the step uses cells of h, R = 2).
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <vector>
@@ -41,6 +42,30 @@ public:
         for (long k = k0; k <= k1; ++k)
             for (long j = j0; j <= j1; ++j) {
                 // Cells i0..i1 of one row are contiguous in the sorted array.
+                const std::size_t row = (static_cast<std::size_t>(k) * ny_ + static_cast<std::size_t>(j)) * nx_;
+                const std::size_t b = start_[row + static_cast<std::size_t>(i0)];
+                const std::size_t e = start_[row + static_cast<std::size_t>(i1) + 1];
+                for (std::size_t s = b; s < e; ++s) f(static_cast<std::size_t>(sorted_[s]));
+            }
+    }
+
+    // Calls f(j) for every particle j in the cells within reach of the cell
+    // that holds the point (x, y, z) (clamped to the grid: a point outside it
+    // sees the nearest cells, whose particles a distance test then rejects).
+    template <class F>
+    void for_each_candidate_at(double x, double y, double z, F&& f) const {
+        if (start_.empty()) return;
+        auto cell = [&](double v, int a, std::size_t n) {
+            const double c = std::floor((v - lo_[a]) / cell_size_);
+            return c < 0 ? 0L : c >= double(n) ? long(n) - 1 : long(c);
+        };
+        const long ci = cell(x, 0, nx_), cj = cell(y, 1, ny_), ck = cell(z, 2, nz_);
+        const long R = reach_cells_;
+        const long k0 = ck - R > 0 ? ck - R : 0, k1 = ck + R < static_cast<long>(nz_) ? ck + R : long(nz_) - 1;
+        const long j0 = cj - R > 0 ? cj - R : 0, j1 = cj + R < static_cast<long>(ny_) ? cj + R : long(ny_) - 1;
+        const long i0 = ci - R > 0 ? ci - R : 0, i1 = ci + R < static_cast<long>(nx_) ? ci + R : long(nx_) - 1;
+        for (long k = k0; k <= k1; ++k)
+            for (long j = j0; j <= j1; ++j) {
                 const std::size_t row = (static_cast<std::size_t>(k) * ny_ + static_cast<std::size_t>(j)) * nx_;
                 const std::size_t b = start_[row + static_cast<std::size_t>(i0)];
                 const std::size_t e = start_[row + static_cast<std::size_t>(i1) + 1];

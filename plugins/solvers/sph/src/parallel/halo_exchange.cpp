@@ -5,19 +5,20 @@
 
 namespace cmd::sph {
 
-void HaloPlan::build(const ParticleSet& p, const TreeDecomposition& d, const Periodicity& per, double reach,
-                     const Communicator& comm) {
+void HaloPlan::build(const ParticleSet& p, const TreeDecomposition& d, const Periodicity& per, double reach_all,
+                     const Communicator& comm, double fluid_extra) {
     comm_ = comm;
     const int P = comm.size(), me = comm.rank();
     send_.assign(static_cast<std::size_t>(P), {});
     for (int a = 0; a < 3; ++a) period_[a] = per.periodic[a] ? per.hi[a] - per.lo[a] : 0.0;
-    const double r2 = reach * reach;
     const double* c[3] = {p.x.data(), p.y.data(), p.z.data()};
     // A particle's images: itself and, near a periodic side, its copies one
     // period away (near both sides of a short period, both; and the corner
     // combinations).
     std::array<std::int8_t, 3> shifts[27];
     for (std::size_t i = 0; i < p.n_local; ++i) {
+        const double reach = p.kind[i] == 0 ? reach_all + fluid_extra : reach_all;
+        const double r2 = reach * reach;
         int ns = 1;
         shifts[0] = {0, 0, 0};
         for (int a = 0; a < 3; ++a) {
@@ -76,6 +77,22 @@ void HaloPlan::exchange(ParticleSet& p) {
         rb, [&p](std::size_t i, double sx, double sy, double sz, char* o) { p.pack(i, sx, sy, sz, o); },
         [&p](std::size_t, const char* rec) { p.append(rec); });
     n_recv_total_ = p.n_ghost();
+}
+
+void HaloPlan::update_density(ParticleSet& p) const {
+    constexpr std::size_t rb = 2 * sizeof(double);
+    const std::size_t base = p.n_local;
+    transfer(
+        rb,
+        [&p](std::size_t i, double, double, double, char* o) {
+            const double v[2] = {p.rho[i], p.p[i]};
+            std::memcpy(o, v, sizeof v);
+        },
+        [&p, base](std::size_t k, const char* rec) {
+            double v[2];
+            std::memcpy(v, rec, sizeof v);
+            p.rho[base + k] = v[0], p.p[base + k] = v[1];
+        });
 }
 
 void HaloPlan::update(ParticleSet& p) const {

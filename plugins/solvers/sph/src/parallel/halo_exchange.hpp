@@ -25,14 +25,20 @@ struct Periodicity {
 class HaloPlan {
 public:
     // Every local particle of `p` within `reach` of another part, or of the
-    // far side of a periodic axis, is planned as a ghost there. Collective.
+    // far side of a periodic axis, is planned as a ghost there; fluid
+    // particles within reach + fluid_extra (the modified dynamic boundary
+    // samples the fluid around ghost nodes up to twice a normal's length
+    // beyond the boundary particles). Collective.
     void build(const ParticleSet& p, const TreeDecomposition& d, const Periodicity& per, double reach,
-               const Communicator& comm);
+               const Communicator& comm, double fluid_extra = 0);
     // Appends the ghosts with all their fields; `p` must hold no ghosts. Collective.
     void exchange(ParticleSet& p);
     // Refreshes position, velocity, density and pressure of the ghosts that
     // exchange() appended, from their sources' current values. Collective.
     void update(ParticleSet& p) const;
+    // Refreshes density and pressure only (after the boundary particles'
+    // densities were assigned from the fluid). Collective.
+    void update_density(ParticleSet& p) const;
 
     std::size_t ghosts() const { return n_recv_total_; }
     // Bytes this rank sent to other ranks since construction.

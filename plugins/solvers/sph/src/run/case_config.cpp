@@ -5,6 +5,8 @@
 
 #include "cmdhub/error.hpp"
 
+#include "boundary/wall_boundary.hpp"
+
 namespace cmd::sph {
 
 void CaseConfig::declare(OptionSet& s) {
@@ -29,10 +31,14 @@ void CaseConfig::declare(OptionSet& s) {
     s.add("sph.artificial_viscosity", "Monaghan artificial viscosity alpha; 0: off", artificial_viscosity, 0.0);
     s.add("sph.density_diffusion", "delta-SPH density diffusion delta (Molteni & Colagrossi 2009, 0.1 usual); 0: off", density_diffusion, 0.0);
     s.add("sph.density_diffusion_hydrostatic", "with density_diffusion: diffuse only the departure from the hydrostatic density (Fourtakas et al. 2019), so that water at rest under gravity stays at rest; beyond the paper", density_diffusion_hydrostatic, false);
+    s.add("sph.shifting", "particle shifting coefficient A, dr = -A h^2 grad C after each step (Lind et al. 2012: 0.5), tangential at the free surface; 0: off", shifting, 0.0);
     s.add("sph.reorder_every", "reorder particles by cell every this many steps (memory locality); 0: never", reorder_every, 100);
     s.add("sph.no_slip_beta_max", "cap on beta = 1 + d_B / d_A in the Morris et al. (1997) no-slip extrapolation (their 1.5)", no_slip_beta_max, 1.5);
     s.add("sph.viscosity_lattice_correction", "divide nu by the Morris operator's d0-lattice sum (0.973 at h = 1.2 d0), so that the discrete viscosity equals nu; beyond the paper", viscosity_lattice_correction, false);
     s.add("sph.viscosity_lattice_sheared", "with viscosity_lattice_correction: use the lattice sum averaged over the offsets of particle layers sliding past each other along x (0.978 at h = 1.2 d0), the lattice of a plane shear flow, instead of the aligned lattice's; beyond the paper", viscosity_lattice_sheared, false);
+    s.add("sph.boundary", "how boundary particles get their pressure: dynamic (Crespo et al. 2007, the paper's: their own continuity equation), mdbc (English et al. 2022: from the fluid at a ghost node mirrored through the wall along the particle file's normals; particles without a normal stay dynamic), adami (Adami et al. 2012: the fluid neighbours' pressure plus the hydrostatic difference)", boundary, "dynamic");
+    s.add("sph.boundary_no_suction", "boundary particles' density at least rho0: walls push water but never pull it", boundary_no_suction, false);
+    s.add("sph.boundary_gradient", "with mdbc: carry the ghost node's density to the boundary particle along the fluid's density gradient (English et al. 2022) instead of hydrostatically along the normal", boundary_gradient, false);
     s.add("sph.dimensions", "3; or 2 for a model in the x-z plane (all y equal, 2D kernel)", dimensions, 3);
     s.add("forces.gravity", "gravity, m/s^2 (x y z)", gravity, {0, 0, -9.81});
     s.add("forces.body_force", "body force per unit mass, m/s^2 (x y z)", body_force, {0, 0, 0});
@@ -100,9 +106,11 @@ void CaseConfig::finalize() {
     if (!(cell_factor >= 2)) bad("sph.cell_factor", "must be >= 2 (a cell must hold the kernel support 2h)");
     if (artificial_viscosity < 0) bad("sph.artificial_viscosity", "must be >= 0");
     if (density_diffusion < 0) bad("sph.density_diffusion", "must be >= 0");
+    if (shifting < 0 || shifting > 1) bad("sph.shifting", "must be in [0, 1]");
     if (!(no_slip_beta_max >= 1)) bad("sph.no_slip_beta_max", "must be >= 1");
     if (reorder_every < 0) bad("sph.reorder_every", "must be >= 0");
     if (dimensions != 2 && dimensions != 3) bad("sph.dimensions", "must be 2 or 3");
+    parse_wall_treatment(boundary, "sph.boundary");
     if (gravity.size() != 3) bad("forces.gravity", "expected 3 numbers");
     if (body_force.size() != 3) bad("forces.body_force", "expected 3 numbers");
     if (!min.empty() && min.size() != 3) bad("domain.min", "expected 3 numbers");

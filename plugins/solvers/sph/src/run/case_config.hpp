@@ -32,13 +32,15 @@ struct CaseConfig {
     bool hydrostatic_start = true;
     // [sph]
     double h_factor = 1.2, xsph_epsilon = 0.5, cell_factor = 2.5;
-    double artificial_viscosity = 0, density_diffusion = 0;
+    double artificial_viscosity = 0, density_diffusion = 0, shifting = 0;
     bool density_diffusion_hydrostatic = false;
     int reorder_every = 100;
     double no_slip_beta_max = 1.5;
     bool viscosity_lattice_correction = false;
     bool viscosity_lattice_sheared = false;
     int dimensions = 3;
+    std::string boundary = "dynamic";  // boundary/wall_boundary.hpp
+    bool boundary_no_suction = false, boundary_gradient = false;
     // [forces]
     std::vector<double> gravity, body_force;
     // [domain]

@@ -95,6 +95,7 @@ int run_case(const CaseConfig& cfg, const RunPaths& paths, Report& report, const
           << " m/s, dt = " << sim.dt() << " s, t = " << sim.time() << " to " << cfg.end << " s";
         if (cp) o << " (restart at step " << sim.step_count() << ")";
         std::cout << o.str() << std::endl;
+        for (const auto& w : sim.warnings()) std::cout << "sph: warning: " << w << std::endl;
     }
 
     fig.first_step = sim.step_count();

@@ -206,6 +206,10 @@ inline double sum_terms(const double* a, std::size_t n) {
 // boundary particles with the same velocity (their terms are exactly 0) are
 // not evaluated.
 void Simulation::compute_rates() {
+    {
+        Timed t(times_.density_forces);
+        assign_wall_densities();
+    }
     const bool av = hp_.av_alpha > 0, dd = hp_.delta > 0, walls = !walls_.empty();
     walls ? compute_rates_t<true>(av, dd) : compute_rates_t<false>(av, dd);
 }
@@ -392,6 +396,7 @@ void Simulation::compute_rates_t(bool av, bool dd) {
         } else {
             AX[i] = AY[i] = AZ[i] = 0;
             UX[i] = UY[i] = UZ[i] = 0;
+            if (wall_.assigns(P, i)) DRHO[i] = 0;  // its density comes from the fluid (WallBoundary)
         }
     }
     times_.pairs += pairs;

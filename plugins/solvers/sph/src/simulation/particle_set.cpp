@@ -13,6 +13,7 @@ void for_each_field(ParticleSet& s, F&& f) {
     f(s.vx); f(s.vy); f(s.vz);
     f(s.rho); f(s.p); f(s.mass);
     f(s.kind); f(s.group); f(s.id); f(s.wall);
+    f(s.bnx); f(s.bny); f(s.bnz);
 }
 }  // namespace
 
@@ -77,7 +78,8 @@ void ParticleSet::compact_local(const std::vector<std::uint8_t>& keep) {
 }
 
 std::size_t ParticleSet::bytes_per_particle() const {
-    return 9 * sizeof(double) + sizeof(std::uint8_t) + 2 * sizeof(std::int32_t) + sizeof(std::uint64_t);
+    return 9 * sizeof(double) + sizeof(std::uint8_t) + 2 * sizeof(std::int32_t) + sizeof(std::uint64_t) +
+           3 * sizeof(float);
 }
 
 }  // namespace cmd::sph

@@ -20,6 +20,12 @@ struct ParticleSet {
     std::vector<std::uint64_t> id;
     // Index of the Morris no-slip wall of a boundary particle's group, -1: none.
     std::vector<std::int32_t> wall;
+    // A boundary particle's normal: the vector from it to the wall surface
+    // (the particle file's /particles/normal), whose mirror image, the ghost
+    // node at x + 2 bn, is where the modified dynamic boundary condition
+    // samples the fluid (boundary/wall_boundary.hpp); 0 for fluid and for
+    // boundary particles without one.
+    std::vector<float> bnx, bny, bnz;
 
     std::size_t n_local = 0;
 

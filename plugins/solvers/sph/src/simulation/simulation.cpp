@@ -70,6 +70,10 @@ Simulation::Simulation(const CaseConfig& cfg, StartState start, Communicator com
         parts_.id[i] = m.id[i];
         parts_.mass[i] = mass;
         parts_.wall[i] = -1;
+        const bool normal = m.has_normals() && m.kind[i] == kBoundary;
+        parts_.bnx[i] = normal ? static_cast<float>(m.normal_x[i]) : 0.0f;
+        parts_.bny[i] = normal ? static_cast<float>(m.normal_y[i]) : 0.0f;
+        parts_.bnz[i] = normal ? static_cast<float>(m.normal_z[i]) : 0.0f;
         if (m.kind[i] != kFluid && m.kind[i] != kBoundary)
             bad = "model: particle id " + std::to_string(m.id[i]) + " has kind " + std::to_string(int(m.kind[i])) +
                   " (0 fluid, 1 boundary)";
@@ -79,6 +83,32 @@ Simulation::Simulation(const CaseConfig& cfg, StartState start, Communicator com
     }
     bad = comm_.first_error(bad);
     if (!bad.empty()) throw InputError(bad);
+
+    // The boundary treatment; mdbc samples the fluid at ghost nodes up to
+    // twice the longest normal beyond a boundary particle.
+    wall_ = WallBoundary(parse_wall_treatment(cfg_.boundary, "sph.boundary"), cfg_.boundary_no_suction, dim, eos_, g_,
+                         d0_, cfg_.boundary_gradient);
+    if (wall_.treatment() == WallTreatment::Modified) {
+        double n2 = 0;
+        std::uint64_t boundary = 0, with_normal = 0;
+        for (std::size_t i = 0; i < n; ++i) {
+            if (parts_.kind[i] == kFluid) continue;
+            const double l2 = double(parts_.bnx[i]) * parts_.bnx[i] + double(parts_.bny[i]) * parts_.bny[i] +
+                              double(parts_.bnz[i]) * parts_.bnz[i];
+            n2 = std::max(n2, l2);
+            ++boundary;
+            with_normal += l2 > 0;
+        }
+        ghost_node_reach_ = 2.0 * std::sqrt(comm_.max(n2));
+        boundary = comm_.sum(boundary);
+        with_normal = comm_.sum(with_normal);
+        if (with_normal < boundary)
+            warnings_.push_back("sph.boundary = mdbc: " + std::to_string(boundary - with_normal) + " of " +
+                                std::to_string(boundary) +
+                                " boundary particles have no normal (a model written before particle-file schema 2, "
+                                "or made without normals) and stay dynamic boundary particles; write the model again "
+                                "with the particles writer to give them normals");
+    }
 
     // The domain box: given, from the checkpoint, or the model's bounds.
     std::vector<double> bmin(3, std::numeric_limits<double>::infinity()), bmax(3, -bmin[0]);
@@ -297,7 +327,7 @@ void Simulation::build_halo(double reach) {
     per.lo = lo_;
     per.hi = hi_;
     const std::uint64_t before = halo_.bytes_sent();
-    halo_.build(parts_, tree_, per, reach, comm_);
+    halo_.build(parts_, tree_, per, reach, comm_, ghost_node_reach_);
     halo_.exchange(parts_);
     halo_bytes_ += halo_.bytes_sent() - before;
     halo_reach_ = reach;
@@ -307,6 +337,13 @@ void Simulation::build_halo(double reach) {
 void Simulation::build_neighbours() {
     build_halo(support_);
     cells_.build(parts_.x.data(), parts_.y.data(), parts_.z.data(), parts_.size(), pair_cell_size(), support_);
+    assign_wall_densities();
+}
+
+void Simulation::assign_wall_densities() {
+    if (wall_.treatment() == WallTreatment::Dynamic) return;
+    wall_.assign(parts_, cells_, hp_.kernel);
+    halo_.update_density(parts_);
 }
 
 ParticleData Simulation::particles() const {

@@ -15,6 +15,7 @@
 #include "cmdhub/error.hpp"
 #include "cmdhub/particle_file.hpp"
 
+#include "boundary/wall_boundary.hpp"
 #include "neighbours/cell_list.hpp"
 #include "parallel/communicator.hpp"
 #include "parallel/halo_exchange.hpp"
@@ -119,6 +120,9 @@ public:
     // sampling, building forces) can visit pairs. Collective over the ranks.
     void refresh_neighbours() { build_neighbours(); }
     const CellList& cells() const { return cells_; }
+    const WallBoundary& wall_boundary() const { return wall_; }
+    // Things a user should know about the start (printed by the run).
+    const std::vector<std::string>& warnings() const { return warnings_; }
     const HydroParams& hydro() const { return hp_; }
     double support() const { return support_; }
 
@@ -129,6 +133,8 @@ private:
     // never below the support.
     double pair_cell_size() const { return std::max(support_, cell_size_ / 1.25); }
     void build_halo(double reach);
+    // Boundary densities from the fluid (WallBoundary), then the ghosts' copies.
+    void assign_wall_densities();
     void migrate_and_balance();
     void update_totals();
     double local_max_speed() const;
@@ -136,6 +142,8 @@ private:
     template <bool Walls>
     void compute_rates_t(bool av, bool dd);
     void apply_eos(std::size_t begin, std::size_t end);
+    void concentration_gradient();  // shifting.cpp: grad C and grad . r of the local fluid
+    void shift_particles();
     void choose_dt();
     void wrap_and_remove();
     void check_faults() const;      // collective: every rank throws the first rank's fault
@@ -154,6 +162,9 @@ private:
     std::array<bool, 6> open_{};
     struct Wall { std::array<double, 3> point, normal; };
     std::vector<Wall> walls_;
+    WallBoundary wall_;
+    double ghost_node_reach_ = 0;  // largest 2 |n| of a boundary particle (mdbc), over every rank
+    std::vector<std::string> warnings_;
     std::uint64_t removed_fluid_ = 0, removed_boundary_ = 0;  // on this rank
     std::size_t ghosts_peak_ = 0;
     struct Totals {
@@ -194,6 +205,8 @@ private:
     // Predictor-corrector: the state at t^n, and the rates of the last evaluation.
     std::vector<double> x0_, y0_, z0_, vx0_, vy0_, vz0_, rho0_;
     std::vector<double> ax_, ay_, az_, drho_, ux_, uy_, uz_;
+    // Particle shifting: grad C and grad . r at the half step.
+    std::vector<double> gcx_, gcy_, gcz_, divr_;
 };
 
 }  // namespace cmd::sph

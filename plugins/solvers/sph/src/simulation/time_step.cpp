@@ -98,7 +98,8 @@ void Simulation::step() {
                 parts_.y[i] = y0_[i] + k * vy0_[i];
                 parts_.z[i] = z0_[i] + k * vz0_[i];
             }
-            parts_.rho[i] = rho0_[i] + k * drho_[i];
+            // Boundary densities the WallBoundary assigns stay as assigned from the fluid.
+            if (!wall_.assigns(parts_, i)) parts_.rho[i] = rho0_[i] + k * drho_[i];
         }
         apply_eos(0, n);
         if (stage == 0) {
@@ -123,8 +124,10 @@ void Simulation::step() {
             }
             compute_rates();
             timed.emplace(times_.integration);
+            if (cfg_.shifting > 0) concentration_gradient();
         }
     }
+    if (cfg_.shifting > 0) shift_particles();
     parts_.clear_ghosts();
     time_ += dt_;
     ++step_;

@@ -1,0 +1,173 @@
+#include "boundary/wall_boundary.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include <Eigen/Dense>
+
+#include "cmdhub/error.hpp"
+#include "cmdhub/particle_file.hpp"
+
+namespace cmd::sph {
+
+WallTreatment parse_wall_treatment(const std::string& text, const std::string& key) {
+    if (text == "dynamic" || text == "dbc") return WallTreatment::Dynamic;
+    if (text == "mdbc") return WallTreatment::Modified;
+    if (text == "adami") return WallTreatment::Adami;
+    throw OptionError("sph: " + key + ": unknown boundary treatment '" + text + "' (dynamic, mdbc, adami)");
+}
+
+const char* wall_treatment_name(WallTreatment t) {
+    switch (t) {
+    case WallTreatment::Modified: return "mdbc";
+    case WallTreatment::Adami: return "adami";
+    default: return "dynamic";
+    }
+}
+
+WallBoundary::WallBoundary(WallTreatment t, bool no_suction, int dim, const TaitEquationOfState& eos,
+                           const std::array<double, 3>& gravity, double d0, bool gradient)
+    : t_(t), no_suction_(no_suction), gradient_(gradient), dim_(dim), d0_(d0), eos_(eos), g_(gravity) {}
+
+void WallBoundary::assign(ParticleSet& p, const CellList& cells, const CubicSplineKernel& kernel) const {
+    counts_ = {};
+    if (t_ == WallTreatment::Modified) assign_modified(p, cells, kernel);
+    else if (t_ == WallTreatment::Adami) assign_adami(p, cells, kernel);
+}
+
+namespace {
+// The moments of the first-order corrected interpolation at a point
+// (English et al. 2022 eq. 7-9): with d = x_g - x_j, V_j = m_j / rho_j and
+// grad W = F d, the system
+//   [ sum V W      -sum V W d^T     ] [ rho_g      ]   [ sum m W   ]
+//   [ sum V F d    -sum V F d d^T   ] [ grad rho_g ] = [ sum m F d ],
+// from rho_j = rho_g + grad rho_g . (x_j - x_g) weighted by V W and V grad W.
+// 2D models use the x and z components (3 x 3).
+template <int N>
+struct Moments {
+    Eigen::Matrix<double, N, N> A = Eigen::Matrix<double, N, N>::Zero();
+    Eigen::Matrix<double, N, 1> b = Eigen::Matrix<double, N, 1>::Zero();
+    double hydro = 0;  // sum V W (p_j + rho_j g . (x_b - x_j)): the fluid's pressures carried to x_b
+    int n = 0;
+};
+}  // namespace
+
+void WallBoundary::assign_modified(ParticleSet& p, const CellList& cells, const CubicSplineKernel& kernel) const {
+    const double s2 = kernel.support() * kernel.support();
+    const double rho0 = eos_.rho0;
+    auto run = [&](auto dim_tag) {
+        constexpr int N = decltype(dim_tag)::value;
+        for (std::size_t i = 0; i < p.n_local; ++i) {
+            if (!assigns(p, i)) continue;
+            const double nx = p.bnx[i], ny = p.bny[i], nz = p.bnz[i];
+            const double gx = p.x[i] + 2 * nx, gy = p.y[i] + 2 * ny, gz = p.z[i] + 2 * nz;
+            Moments<N> M;
+            cells.for_each_candidate_at(gx, gy, gz, [&](std::size_t j) {
+                if (p.kind[j] != kFluid) return;
+                const double dx = gx - p.x[j], dy = gy - p.y[j], dz = gz - p.z[j];
+                const double r2 = dx * dx + dy * dy + dz * dz;
+                if (r2 >= s2) return;
+                double F, W;
+                kernel.F_W(std::sqrt(r2), F, W);
+                const double m = p.mass[j], V = m / p.rho[j];
+                Eigen::Matrix<double, N - 1, 1> d;
+                if constexpr (N == 4) d << dx, dy, dz;
+                else d << dx, dz;
+                M.A(0, 0) += V * W;
+                M.A.block(0, 1, 1, N - 1) -= V * W * d.transpose();
+                M.A.block(1, 0, N - 1, 1) += V * F * d;
+                M.A.block(1, 1, N - 1, N - 1) -= V * F * d * d.transpose();
+                M.b(0) += m * W;
+                M.b.tail(N - 1) += m * F * d;
+                M.hydro += V * W * (p.p[j] + p.rho[j] * (g_[0] * (p.x[i] - p.x[j]) + g_[1] * (p.y[i] - p.y[j]) +
+                                                        g_[2] * (p.z[i] - p.z[j])));
+                ++M.n;
+            });
+            double rho = rho0;
+            if (M.n == 0) {
+                ++counts_.dry;
+            } else if (M.A(0, 0) < 0.1) {
+                // A ghost node at the edge of the water (kernel sum below 0.1):
+                // the fluid's pressures carried hydrostatically to the particle
+                // and averaged with the ghost's weights, never below 0 (a few
+                // drops do not pull on a wall).
+                rho = eos_.density(std::max(0.0, M.hydro / M.A(0, 0)));
+                ++counts_.shepard;
+            } else {
+                bool first_order = false;
+                Eigen::Matrix<double, N, 1> s;
+                const double det = M.A.determinant();
+                if (std::abs(det) >= 1e-3) {
+                    const Eigen::Matrix<double, N, N> inv = M.A.inverse();
+                    // A well-conditioned system only (scaled condition number,
+                    // DualSPHysics 5.4's test): a ghost node with fluid on one
+                    // side only gives a gradient the data do not determine.
+                    const double cond = d0_ * d0_ * M.A.cwiseAbs().rowwise().sum().maxCoeff() *
+                                        inv.cwiseAbs().rowwise().sum().maxCoeff();
+                    if (cond <= 50) {
+                        s = inv * M.b;  // rho_g, grad rho_g
+                        first_order = true;
+                    }
+                }
+                if (!first_order) {
+                    // Too few fluid neighbours to fit a gradient: the hydrostatic
+                    // Shepard mean at the particle (Adami et al. 2012's form).
+                    rho = eos_.density(std::max(M.hydro / M.A(0, 0), -0.999 * eos_.B()));
+                    ++counts_.shepard;
+                } else if (gradient_) {
+                    // rho_b = rho_g + grad rho_g . (x_b - x_g), x_b - x_g = -2 n (English et al. 2022 eq. 10).
+                    if constexpr (N == 4) rho = s(0) - 2 * (s(1) * nx + s(2) * ny + s(3) * nz);
+                    else rho = s(0) - 2 * (s(1) * nx + s(2) * nz);
+                    ++counts_.corrected;
+                } else {
+                    rho = s(0);
+                    ++counts_.corrected;
+                }
+                if (first_order && !gradient_) {
+                    // The ghost's pressure carried to the particle hydrostatically,
+                    // p_b = p_g + rho0 g . (x_b - x_g) (DualSPHysics 5.4's mDBC
+                    // "pressure cloning"): robust where the fluid's density
+                    // gradient is noise.
+                    const double pb = eos_.pressure(rho) - 2 * rho0 * (g_[0] * nx + g_[1] * ny + g_[2] * nz);
+                    rho = eos_.density(std::max(pb, -0.999 * eos_.B()));
+                }
+            }
+            if (no_suction_) rho = std::max(rho, rho0);
+            p.rho[i] = rho;
+            p.p[i] = eos_.pressure(rho);
+        }
+    };
+    if (dim_ == 2) run(std::integral_constant<int, 3>{});
+    else run(std::integral_constant<int, 4>{});
+}
+
+void WallBoundary::assign_adami(ParticleSet& p, const CellList& cells, const CubicSplineKernel& kernel) const {
+    const double s2 = kernel.support() * kernel.support();
+    for (std::size_t i = 0; i < p.n_local; ++i) {
+        if (p.kind[i] == kFluid) continue;
+        double sw = 0, spw = 0, sg = 0;
+        cells.for_each_candidate(i, [&](std::size_t j) {
+            if (p.kind[j] != kFluid) return;
+            const double dx = p.x[i] - p.x[j], dy = p.y[i] - p.y[j], dz = p.z[i] - p.z[j];
+            const double r2 = dx * dx + dy * dy + dz * dz;
+            if (r2 >= s2) return;
+            const double W = kernel.W(std::sqrt(r2));
+            sw += W;
+            spw += p.p[j] * W;
+            sg += p.rho[j] * (g_[0] * dx + g_[1] * dy + g_[2] * dz) * W;  // g . r_wf rho_f W
+        });
+        double pw = 0;
+        if (sw > 0) {
+            pw = (spw + sg) / sw;
+            ++counts_.corrected;
+        } else {
+            ++counts_.dry;
+        }
+        double rho = eos_.density(std::max(pw, -0.999 * eos_.B()));
+        if (no_suction_) rho = std::max(rho, eos_.rho0);
+        p.rho[i] = rho;
+        p.p[i] = eos_.pressure(rho);
+    }
+}
+
+}  // namespace cmd::sph
