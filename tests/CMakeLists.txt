@@ -21,4 +21,7 @@ target_compile_definitions(cli_tests PRIVATE CMDHUB_FIXTURE_DIR="${FIXTURE_DIR}"
 add_test(NAME sdk_out_of_tree_plugin
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sdk/run-sdk-test.sh ${CMAKE_BINARY_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/sdk/xyz_reader)
 set_tests_properties(sdk_out_of_tree_plugin PROPERTIES TIMEOUT 300)
+# tools/demo refuses an output folder it did not make (issue 15).
+add_test(NAME demo_output_folder COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/demo_folder_test.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(demo_output_folder PROPERTIES TIMEOUT 60)
 add_subdirectory(physical)
