@@ -28,7 +28,11 @@ option(CMDHUB_BUILD_BENCH "Build the benchmarks" ON)
 set(CMDHUB_PLUGINS "" CACHE STRING "Plugins to build, by folder name (empty: all); for quick developer builds")
 if(CMDHUB_BUILD_TESTS)
   enable_testing()
-  find_package(GTest REQUIRED)
+  find_package(GTest)
+  if(NOT GTest_FOUND)
+    message(FATAL_ERROR "GoogleTest not found: `tools/setup test` installs it (Debian libgtest-dev), "
+                        "or configure with -DCMDHUB_BUILD_TESTS=OFF")
+  endif()
   include(GoogleTest)
 endif()
 

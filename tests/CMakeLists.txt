@@ -24,4 +24,7 @@ set_tests_properties(sdk_out_of_tree_plugin PROPERTIES TIMEOUT 300)
 # tools/demo refuses an output folder it did not make (issue 15).
 add_test(NAME demo_output_folder COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/demo_folder_test.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties(demo_output_folder PROPERTIES TIMEOUT 60)
+# tools/setup's package groups and its use of root / sudo (issue 15), with apt-get stubbed.
+add_test(NAME setup_groups_and_root COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/setup_test.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(setup_groups_and_root PROPERTIES TIMEOUT 60)
 add_subdirectory(physical)

@@ -1,8 +1,13 @@
 # Terrain benchmarks (issue 4). Needs add_subdirectory(core/bench) from the top
 # level (or core/CMakeLists.txt) when CMDHUB_BUILD_BENCH is on.
-find_package(benchmark REQUIRED)
-add_executable(terrain_bench terrain_bench.cpp)
-target_link_libraries(terrain_bench PRIVATE cmdhub_core benchmark::benchmark benchmark::benchmark_main)
+# Google Benchmark comes with `tools/setup bench`; without it only terrain_bench is left out.
+find_package(benchmark QUIET)
+if(benchmark_FOUND)
+  add_executable(terrain_bench terrain_bench.cpp)
+  target_link_libraries(terrain_bench PRIVATE cmdhub_core benchmark::benchmark benchmark::benchmark_main)
+else()
+  message(STATUS "Google Benchmark not found (tools/setup bench installs it): terrain_bench is not built")
+endif()
 # Prints the accuracy / timing table; terrain_vs_gmt.sh runs it beside GMT's surface.
 add_executable(terrain_figures terrain_figures.cpp)
 target_link_libraries(terrain_figures PRIVATE cmdhub_core)

@@ -40,7 +40,7 @@ if(CMDHUB_BUILD_TESTS)
                      ${CMAKE_CURRENT_BINARY_DIR}/series/run/snapshots.xmf 234 54 180 --steps 3 --solver-fields)
   else()
     add_test(NAME sph_pvpython_series
-             COMMAND sh -c "echo 'pvpython not found: install Debian paraview python3-paraview (tools/setup --deps)'; exit 1")
+             COMMAND sh -c "echo 'pvpython not found: install Debian paraview python3-paraview (tools/setup --deps pictures)'; exit 1")
   endif()
   set_tests_properties(sph_pvpython_series PROPERTIES FIXTURES_REQUIRED sph_series TIMEOUT 120)
   set_tests_properties(sph_cmdsolve_poiseuille_np_1 PROPERTIES PROCESSORS 1)
