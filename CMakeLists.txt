@@ -13,6 +13,8 @@ endif()
 include(GNUInstallDirs)
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(CmdhubDependencies)
+include(CmdhubParallelDependencies)
+include(CmdhubCoreDependencies)
 
 # Build tree mirrors the install tree, so that the registry's default plugin
 # directory (<exe>/../lib/cmdhub/plugins) works in both.
@@ -62,12 +64,14 @@ if(CMDHUB_BUILD_BENCH AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.tx
   add_subdirectory(bench)
 endif()
 
-# The SDK: find_package(cmdhub) gives cmdhub::core and cmd_add_plugin().
+# The SDK: find_package(cmdhub) gives cmdhub::core and cmd_add_plugin();
+# find_package(cmdhub COMPONENTS parallel_io) also cmdhub::parallel_io.
 include(CMakePackageConfigHelpers)
 install(EXPORT cmdhubTargets NAMESPACE cmdhub:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/cmdhub)
+install(EXPORT cmdhubParallelIoTargets NAMESPACE cmdhub:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/cmdhub)
 configure_package_config_file(cmake/cmdhubConfig.cmake.in
   ${CMAKE_BINARY_DIR}/cmdhubConfig.cmake INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/cmdhub)
 write_basic_package_version_file(${CMAKE_BINARY_DIR}/cmdhubConfigVersion.cmake COMPATIBILITY ExactVersion)
 install(FILES ${CMAKE_BINARY_DIR}/cmdhubConfig.cmake ${CMAKE_BINARY_DIR}/cmdhubConfigVersion.cmake
-              cmake/CmdhubPlugin.cmake cmake/CmdhubDependencies.cmake
+              cmake/CmdhubPlugin.cmake cmake/CmdhubDependencies.cmake cmake/CmdhubParallelDependencies.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/cmdhub)

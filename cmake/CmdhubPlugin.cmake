@@ -24,14 +24,21 @@ function(cmd_add_plugin)
   endif()
 endfunction()
 
-# cmd_add_test(NAME name SOURCES ... [LIBRARIES ...] [LABELS ...] [MPI_RANKS 1 2 4])
+# cmd_add_test(NAME name SOURCES ... [LIBRARIES ...] [LABELS ...] [MPI_RANKS 1 2 4] [MPI_MAIN])
 # A GoogleTest executable. With MPI_RANKS, one ctest per rank count,
-# <name>_np_<n>, run under mpirun (oversubscribed, root allowed).
+# <name>_np_<n>, run under mpirun (oversubscribed, root allowed); the sources
+# then give main(), or MPI_MAIN brings the shared one (cmd_mpi_test_main.cpp:
+# MPI_Init, rank 0 prints, any rank's failure fails all).
 # CMDHUB_PLUGIN_PATH points at the plugins just built (PDAL's test macro idea).
 function(cmd_add_test)
-  cmake_parse_arguments(T "" "NAME;TIMEOUT" "SOURCES;LIBRARIES;LABELS;MPI_RANKS" ${ARGN})
+  cmake_parse_arguments(T "MPI_MAIN" "NAME;TIMEOUT" "SOURCES;LIBRARIES;LABELS;MPI_RANKS" ${ARGN})
   add_executable(${T_NAME} ${T_SOURCES} ${PROJECT_SOURCE_DIR}/cmake/cmd_test_env.cpp)
   target_link_libraries(${T_NAME} PRIVATE cmdhub_core GTest::gtest ${T_LIBRARIES})
+  if(T_MPI_MAIN)
+    target_sources(${T_NAME} PRIVATE ${PROJECT_SOURCE_DIR}/cmake/cmd_mpi_test_main.cpp)
+    target_link_libraries(${T_NAME} PRIVATE MPI::MPI_C)
+    target_compile_definitions(${T_NAME} PRIVATE OMPI_SKIP_MPICXX=1 MPICH_SKIP_MPICXX=1)
+  endif()
   if(NOT T_MPI_RANKS)
     target_link_libraries(${T_NAME} PRIVATE GTest::gtest_main)
   endif()

@@ -13,14 +13,16 @@ cmd_fixture_plugin(abi writer oldabi fixtures/abi_plugin.cpp)
 target_compile_definitions(cmd_writer_oldabi PRIVATE CMD_PLUGIN_ABI_VERSION=999)
 cmd_fixture_plugin(throwing writer throwing fixtures/throwing_plugin.cpp)
 
-cmd_add_test(NAME cli_tests SOURCES cli_test.cpp)
+cmd_add_test(NAME cli_tests SOURCES cli_test.cpp LIBRARIES cmdhub_parallel_io)  # h5.hpp
 add_dependencies(cli_tests cmdconvert cmd_writer_oldabi cmd_writer_throwing)
 target_compile_definitions(cli_tests PRIVATE CMDHUB_FIXTURE_DIR="${FIXTURE_DIR}")
 
 # The SDK: install, then build a plugin out of tree against it and use it.
 add_test(NAME sdk_out_of_tree_plugin
-         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sdk/run-sdk-test.sh ${CMAKE_BINARY_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/sdk/xyz_reader)
-set_tests_properties(sdk_out_of_tree_plugin PROPERTIES TIMEOUT 300)
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sdk/run-sdk-test.sh ${CMAKE_BINARY_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/sdk/xyz_reader
+                 ${CMAKE_CURRENT_SOURCE_DIR}/sdk/parallel_io_user)
+set_tests_properties(sdk_out_of_tree_plugin PROPERTIES TIMEOUT 300
+                     ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
 # tools/demo refuses an output folder it did not make (issue 15).
 add_test(NAME demo_output_folder COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/demo_folder_test.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties(demo_output_folder PROPERTIES TIMEOUT 60)

@@ -40,16 +40,6 @@ Handle create_file(const std::filesystem::path& path) {
     return Handle(f);
 }
 
-Handle create_file_parallel(const std::filesystem::path& path, int mpi_comm_f) {
-    silence_errors();
-    Handle fapl(H5Pcreate(H5P_FILE_ACCESS));
-    if (H5Pset_fapl_mpio(fapl, MPI_Comm_f2c(static_cast<MPI_Fint>(mpi_comm_f)), MPI_INFO_NULL) < 0)
-        throw Error(path.string() + ": cannot set up parallel HDF5 (MPI-IO)");
-    hid_t f = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl);
-    if (f < 0) throw Error(path.string() + ": cannot create HDF5 file");
-    return Handle(f);
-}
-
 Handle open_file(const std::filesystem::path& path) {
     silence_errors();
     std::error_code ec;
@@ -123,28 +113,6 @@ void write(hid_t parent, const std::string& name, const T* data, std::size_t row
         throw Error("HDF5: cannot write dataset '" + name + "'");
 }
 
-template <class T>
-void write_slab(hid_t parent, const std::string& name, const T* data, std::size_t rows, std::size_t cols,
-                std::size_t total_rows, std::size_t offset) {
-    const int nd = cols == 1 ? 1 : 2;
-    hsize_t dims[2] = {total_rows, cols};
-    Handle space(H5Screate_simple(nd, dims, nullptr));
-    Handle ds(H5Dcreate2(parent, name.c_str(), type_of<T>(), space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT));
-    if (!ds.valid()) throw Error("HDF5: cannot create dataset '" + name + "'");
-    hsize_t start[2] = {offset, 0}, count[2] = {rows, cols};
-    Handle mem(H5Screate_simple(nd, count, nullptr));
-    if (rows == 0) {
-        H5Sselect_none(space);
-        H5Sselect_none(mem);
-    } else if (H5Sselect_hyperslab(space, H5S_SELECT_SET, start, nullptr, count, nullptr) < 0) {
-        throw Error("HDF5: cannot select rows of dataset '" + name + "'");
-    }
-    Handle xfer(H5Pcreate(H5P_DATASET_XFER));
-    H5Pset_dxpl_mpio(xfer, H5FD_MPIO_COLLECTIVE);
-    if (H5Dwrite(ds, type_of<T>(), mem, space, xfer, data) < 0)
-        throw Error("HDF5: cannot write dataset '" + name + "'");
-}
-
 bool iota_is_int64(std::size_t rows) {
     return rows > static_cast<std::size_t>(std::numeric_limits<std::int32_t>::max());
 }
@@ -210,8 +178,6 @@ std::vector<T> read(hid_t parent, const std::string& name, const std::string& fi
     template void write<T>(hid_t, const std::string&, const T*, std::size_t, std::size_t);          \
     template std::vector<T> read<T>(hid_t, const std::string&, const std::string&, std::size_t,     \
                                     std::size_t*);                                                  \
-    template void write_slab<T>(hid_t, const std::string&, const T*, std::size_t, std::size_t,      \
-                                std::size_t, std::size_t);                                          \
     template std::vector<T> read_rows<T>(hid_t, const std::string&, const std::string&, std::size_t, \
                                          std::size_t, std::size_t, std::size_t*);
 CMD_H5_INSTANTIATE(double)

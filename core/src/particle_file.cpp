@@ -9,8 +9,7 @@
 #include "cmdhub/atomic_output.hpp"
 #include "cmdhub/error.hpp"
 #include "cmdhub/h5.hpp"
-
-#include <mpi.h>
+#include "particle_file_detail.hpp"
 
 namespace fs = std::filesystem;
 
@@ -26,7 +25,7 @@ void ParticleData::push(double px, double py, double pz, std::uint8_t k, std::ui
     kind.push_back(k); id.push_back(pid); group.push_back(g);
 }
 
-namespace {
+namespace detail {
 std::vector<double> interleave(const std::vector<double>& a, const std::vector<double>& b, const std::vector<double>& c) {
     std::vector<double> v(3 * a.size());
     for (std::size_t i = 0; i < a.size(); ++i) {
@@ -36,6 +35,9 @@ std::vector<double> interleave(const std::vector<double>& a, const std::vector<d
     }
     return v;
 }
+}  // namespace detail
+
+namespace {
 void split(const std::vector<double>& v, std::vector<double>& a, std::vector<double>& b, std::vector<double>& c) {
     std::size_t n = v.size() / 3;
     a.resize(n); b.resize(n); c.resize(n);
@@ -53,7 +55,9 @@ void split(const std::vector<double>& v, std::vector<double>& a, std::vector<dou
 // cell, so nothing is drawn. Generating the values with XDMF Functions works
 // but took 10 s per million particles in Xdmf3ReaderS and minutes in the
 // legacy XDMF Reader, so each particle file stores them.
-static const char* const kConnectivity = "connectivity";
+const char* const detail::kConnectivity = "connectivity";
+using detail::interleave;
+using detail::kConnectivity;
 
 std::string particle_xdmf(const std::string& h5_name, std::size_t n, bool solver_fields) {
     std::ostringstream o;
@@ -87,7 +91,7 @@ std::string particle_xdmf(const std::string& h5_name, std::size_t n, bool solver
     return o.str();
 }
 
-static std::string single_xdmf(const fs::path& path, std::size_t n, bool sf, double time) {
+std::string detail::single_xdmf(const fs::path& path, std::size_t n, bool sf, double time) {
     std::ostringstream x;
     x << "<?xml version=\"1.0\" ?>\n<Xdmf Version=\"3.0\">\n  <Domain>\n    <Grid Name=\"particles\" GridType=\"Uniform\">\n"
       << "      <Time Value=\"" << time << "\"/>\n"
@@ -95,8 +99,7 @@ static std::string single_xdmf(const fs::path& path, std::size_t n, bool sf, dou
     return x.str();
 }
 
-// The root attributes of a particle file (SPEC 9); in a collective write every rank passes the same.
-static void write_attributes(hid_t f, const ParticleAttributes& a) {
+void detail::write_attributes(hid_t f, const ParticleAttributes& a) {
     h5::set_attr(f, "format", std::string("cmdhub particles"));
     h5::set_attr(f, "schema_version", static_cast<std::int32_t>(kParticleSchemaVersion));
     h5::set_attr(f, "d0", a.d0);
@@ -117,20 +120,25 @@ static void write_text_atomic(const fs::path& path, const std::string& text) {
     out.commit();
 }
 
-void write_particle_file(const fs::path& path, const ParticleData& p, const ParticleAttributes& a) {
+void detail::check_lengths(const fs::path& path, const ParticleData& p) {
     const std::size_t n = p.size();
     if (p.y.size() != n || p.z.size() != n || p.kind.size() != n || p.id.size() != n || p.group.size() != n)
         throw Error(path.string() + ": particle fields of different lengths");
-    const bool sf = p.has_solver_fields();
-    if (sf && (p.vx.size() != n || p.vy.size() != n || p.vz.size() != n || p.density.size() != n ||
-               p.pressure.size() != n))
+    if (p.has_solver_fields() && (p.vx.size() != n || p.vy.size() != n || p.vz.size() != n ||
+                                  p.density.size() != n || p.pressure.size() != n))
         throw Error(path.string() + ": solver fields of different lengths");
+}
+
+void write_particle_file(const fs::path& path, const ParticleData& p, const ParticleAttributes& a) {
+    detail::check_lengths(path, p);
+    const std::size_t n = p.size();
+    const bool sf = p.has_solver_fields();
     AtomicOutput out;
     auto tmp = out.add(path);
     auto xmf_tmp = out.add(fs::path(path.string() + ".xmf"));
     {
         h5::Handle f = h5::create_file(tmp);
-        write_attributes(f, a);
+        detail::write_attributes(f, a);
         h5::Handle g = h5::create_group(f, "particles");
         h5::write(g, "position", interleave(p.x, p.y, p.z), 3);
         h5::write(g, "kind", p.kind);
@@ -146,100 +154,10 @@ void write_particle_file(const fs::path& path, const ParticleData& p, const Part
     }
     {
         std::ofstream xf(xmf_tmp);
-        xf << single_xdmf(path, n, sf, a.time);
+        xf << detail::single_xdmf(path, n, sf, a.time);
         if (!xf) throw Error(path.string() + ".xmf: cannot write");
     }
     out.commit();
-}
-
-std::size_t write_particle_file_collective(const fs::path& path, const ParticleData& p, const ParticleAttributes& a,
-                                           int mpi_comm_f) {
-    const MPI_Comm comm = MPI_Comm_f2c(static_cast<MPI_Fint>(mpi_comm_f));
-    int rank = 0, size = 1;
-    MPI_Comm_rank(comm, &rank);
-    MPI_Comm_size(comm, &size);
-    const std::size_t n = p.size();
-    if (size == 1) {
-        write_particle_file(path, p, a);
-        return n;
-    }
-    const bool sf = p.has_solver_fields();
-    unsigned long long mine = n, offset = 0, total = 0;
-    MPI_Exscan(&mine, &offset, 1, MPI_UNSIGNED_LONG_LONG, MPI_SUM, comm);
-    if (rank == 0) offset = 0;
-    MPI_Allreduce(&mine, &total, 1, MPI_UNSIGNED_LONG_LONG, MPI_SUM, comm);
-    // A temporary name every rank agrees on, beside the final one.
-    // (Appended rather than "." + name + "...": GCC 12 warns falsely on that, bug 105651.)
-    std::string tmp_name = ".";
-    tmp_name += path.filename().string();
-    tmp_name += ".collective.tmp";
-    const fs::path tmp = path.parent_path() / tmp_name;
-    std::string error;
-    try {
-        if (p.y.size() != n || p.z.size() != n || p.kind.size() != n || p.id.size() != n || p.group.size() != n ||
-            (sf && (p.vx.size() != n || p.density.size() != n || p.pressure.size() != n)))
-            throw Error(path.string() + ": particle fields of different lengths");
-        const std::size_t N = total, o = offset;
-        {
-            h5::Handle f = h5::create_file_parallel(tmp, mpi_comm_f);
-            // Attributes are written collectively: every rank passes the same values.
-            write_attributes(f, a);
-            h5::Handle g = h5::create_group(f, "particles");
-            h5::write_slab(g, "position", interleave(p.x, p.y, p.z).data(), n, 3, N, o);
-            h5::write_slab(g, "kind", p.kind.data(), n, 1, N, o);
-            h5::write_slab(g, "id", p.id.data(), n, 1, N, o);
-            h5::write_slab(g, "group", p.group.data(), n, 1, N, o);
-            if (sf) {
-                h5::write_slab(g, "velocity", interleave(p.vx, p.vy, p.vz).data(), n, 3, N, o);
-                h5::write_slab(g, "density", p.density.data(), n, 1, N, o);
-                h5::write_slab(g, "pressure", p.pressure.data(), n, 1, N, o);
-            }
-        }  // closed collectively: every rank's rows are in the file
-        // The connectivity is compressed, which parallel HDF5 cannot write:
-        // rank 0 adds it to the closed file, before anyone learns the outcome.
-        if (rank == 0) {
-            h5::Handle f = h5::open_file_rw(tmp);
-            h5::Handle g = h5::open_group(f, "particles", tmp.string());
-            h5::write_iota(g, kConnectivity, N);
-        }
-    } catch (const std::exception& e) {
-        error = e.what();
-    }
-    // Every rank learns whether any failed, so that none renames half a file.
-    int bad = error.empty() ? 0 : 1, any_bad = 0;
-    MPI_Allreduce(&bad, &any_bad, 1, MPI_INT, MPI_MAX, comm);
-    if (any_bad) {
-        if (rank == 0) {
-            std::error_code ec;
-            fs::remove(tmp, ec);
-        }
-        throw Error(error.empty() ? path.string() + ": another rank could not write its part" : error);
-    }
-    // Rank 0 finishes the file alone; every rank learns whether it could, so
-    // that a failure there is an error of all ranks, not a hang of the others.
-    std::string finish_error;
-    if (rank == 0) {
-        try {
-            // The file and its sidecar as one AtomicOutput: both or neither.
-            AtomicOutput out;
-            fs::rename(tmp, out.add(path));
-            auto xmf_tmp = out.add(fs::path(path.string() + ".xmf"));
-            {
-                std::ofstream xf(xmf_tmp);
-                xf << single_xdmf(path, total, sf, a.time);
-                if (!xf) throw Error(path.string() + ".xmf: cannot write");
-            }
-            out.commit();
-        } catch (const std::exception& e) {
-            finish_error = e.what();
-            std::error_code ec;
-            fs::remove(tmp, ec);  // when the first rename did not happen
-        }
-    }
-    int finish_bad = finish_error.empty() ? 0 : 1;
-    MPI_Bcast(&finish_bad, 1, MPI_INT, 0, comm);
-    if (finish_bad) throw Error(rank == 0 ? finish_error : path.string() + ": rank 0 could not finish the file");
-    return total;
 }
 
 ParticleData read_particle_file(const fs::path& path, ParticleAttributes* a) {

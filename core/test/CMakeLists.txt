@@ -1,5 +1,9 @@
 # Every core/test/*_test.cpp is part of one GoogleTest executable.
 file(GLOB CORE_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
 if(CORE_TEST_SOURCES)
-  cmd_add_test(NAME core_tests SOURCES ${CORE_TEST_SOURCES})
+  cmd_add_test(NAME core_tests SOURCES ${CORE_TEST_SOURCES} LIBRARIES cmdhub_parallel_io)
 endif()
+# cmdhub::parallel_io on 1 and 2 ranks, each under a 60 s timeout: an error
+# one rank sees must not leave the others waiting (issue 15).
+cmd_add_test(NAME parallel_io_tests SOURCES mpi/parallel_io_test.cpp LIBRARIES cmdhub_parallel_io
+             MPI_RANKS 1 2 MPI_MAIN TIMEOUT 60)

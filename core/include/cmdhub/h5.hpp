@@ -1,6 +1,10 @@
 #pragma once
 // Small RAII layer over the HDF5 C API (Debian's parallel HDF5 has no C++
-// API). Shared by every HDF5 file the project writes.
+// API). Shared by every HDF5 file the project writes. Its functions are in
+// cmdhub::core, but this header needs HDF5's (and so, with Debian's parallel
+// HDF5, MPI's) headers: a plugin that includes it links cmdhub::parallel_io,
+// whose usage requirements carry them. The collective forms are in
+// cmdhub/parallel_io.hpp.
 #include <hdf5.h>
 
 #include <cstdint>
@@ -32,9 +36,6 @@ private:
 void silence_errors();
 
 Handle create_file(const std::filesystem::path& path);
-// Created collectively by every rank of an MPI communicator (its Fortran
-// handle), written through MPI-IO: parallel HDF5 (SPEC 11).
-Handle create_file_parallel(const std::filesystem::path& path, int mpi_comm_f);
 Handle open_file(const std::filesystem::path& path);  // read-only; throws InputError
 Handle open_file_rw(const std::filesystem::path& path);  // an existing file, to add to; throws Error
 Handle create_group(hid_t parent, const std::string& name);
@@ -56,11 +57,6 @@ template <class T>
 std::vector<T> read(hid_t parent, const std::string& name, const std::string& file,
                     std::size_t cols = 1, std::size_t* rows_out = nullptr);
 
-// Collective form of write(): a dataset of `total_rows` x cols, of which this
-// rank writes its `rows` rows starting at row `offset`.
-template <class T>
-void write_slab(hid_t parent, const std::string& name, const T* data, std::size_t rows, std::size_t cols,
-                std::size_t total_rows, std::size_t offset);
 // Rows [begin, begin + count) of a dataset (clipped to its length); its
 // total number of rows in *total_rows.
 template <class T>

@@ -1,6 +1,6 @@
 #pragma once
-// The particle file (SPEC 9): the particle city model that the `particles`
-// writer makes and the SPH solver reads, and the solver's snapshots. Layout in
+// The particle file (SPEC 9): the particle city model that a writer makes and
+// a particle solver reads, and the solver's snapshots. Layout in
 // cmd_schema/particle-file.md. Every file gets an XDMF sidecar (<file>.xmf)
 // so that ParaView opens it.
 #include <cstdint>
@@ -54,11 +54,9 @@ ParticleData read_particle_file(const std::filesystem::path& path, ParticleAttri
 ParticleData read_particle_file_rows(const std::filesystem::path& path, ParticleAttributes* a, std::size_t begin,
                                      std::size_t count, std::size_t* total = nullptr);
 
-// Parallel HDF5 (SPEC 11): called by every rank of an MPI communicator (its
-// Fortran handle) with its own particles; one file holds them all, rows in
-// rank order, each rank writing its slice collectively. Atomic like
-// write_particle_file (rank 0 renames once every rank has closed the file).
-// Returns the file's particle count.
+// The collective writer is in cmdhub/parallel_io.hpp, library
+// cmdhub::parallel_io (which a caller must link). Declared here as well only
+// until the callers that still find it here include that header (issue 15).
 std::size_t write_particle_file_collective(const std::filesystem::path& path, const ParticleData& local,
                                            const ParticleAttributes& a, int mpi_comm_f);
 

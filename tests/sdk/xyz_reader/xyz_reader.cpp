@@ -1,6 +1,7 @@
 // Example third-party reader, built out of tree against the installed SDK:
 // text files of "x y z" lines (metres) become the `elevation_points` layer.
 #include <fstream>
+#include <optional>
 #include <sstream>
 
 #include <cmdhub/error.hpp>
@@ -9,12 +10,14 @@
 namespace {
 
 class XyzReader : public cmd::Reader {
-    int epsg_ = 0;
-    void declare_options(cmd::OptionSet& o) override { o.add("epsg", "EPSG code of the coordinates", epsg_, 0); }
+    std::optional<int> epsg_;  // an optional option: not given, the CRS is unknown
+    void declare_options(cmd::OptionSet& o) override {
+        o.add("epsg", "EPSG code of the coordinates; not given: unknown", epsg_);
+    }
 
     cmd::Dataset do_read(const std::vector<std::filesystem::path>& inputs, cmd::Context& ctx) override {
         cmd::Dataset d;
-        d.meta.crs_epsg = epsg_;
+        d.meta.crs_epsg = epsg_.value_or(0);  // the CMD's 0: unknown
         auto& L = d.shape("elevation_points", cmd::GeometryType::Point);
         for (const auto& in : inputs) {
             std::ifstream f(in);

@@ -1,0 +1,25 @@
+#pragma once
+// What particle_file.cpp shares with the collective writer
+// (parallel_io/particle_file_collective.cpp); not installed.
+#include <hdf5.h>
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "cmdhub/particle_file.hpp"
+
+namespace cmd::detail {
+
+// x, y, z as one N x 3 array.
+std::vector<double> interleave(const std::vector<double>& a, const std::vector<double>& b, const std::vector<double>& c);
+// The root attributes of a particle file (SPEC 9); in a collective write every rank passes the same.
+void write_attributes(hid_t f, const ParticleAttributes& a);
+// The XDMF sidecar of one particle file of n particles.
+std::string single_xdmf(const std::filesystem::path& path, std::size_t n, bool solver_fields, double time);
+// Name of the vertex cells' connectivity dataset in /particles.
+extern const char* const kConnectivity;
+// Throws Error naming `path` when p's fields differ in length.
+void check_lengths(const std::filesystem::path& path, const ParticleData& p);
+
+}  // namespace cmd::detail
