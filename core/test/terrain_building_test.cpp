@@ -102,6 +102,26 @@ TEST(BuildingGridder, HeightFromDataFloorsOrTypeTableAndSheds) {
     EXPECT_THROW(shed_mode_from_string("maybe"), OptionError);
 }
 
+// The table is INI (Program_options' parser); its messages still name the line.
+TEST(BuildingHeight, TypeHeightTableErrorsNameTheLine) {
+    BuildingHeightOptions o;
+    auto message = [&](const std::string& text) {
+        try {
+            parse_type_height_table(text, "t.txt", o);
+        } catch (const InputError& e) {
+            return std::string(e.what());
+        }
+        return std::string("no error");
+    };
+    EXPECT_EQ(message("# heights\nordinary = 7\n\nsolid 9\n"), "t.txt:4: expected 'type = height', got 'solid 9'");
+    EXPECT_EQ(message("ordinary = 7\n# x\n  solid = tall # y\n"),
+              "t.txt:3: height of 'solid': 'tall' is not a finite number");
+    EXPECT_EQ(message("ordinary = 7\nordinary = -3\n"), "t.txt:2: height of 'ordinary' must be >= 0 m");
+    EXPECT_EQ(message("ordinary = 7\n[tall]\nsolid = 30\n"), "t.txt:2: 'tall.solid': a type height table has no [sections]");
+    EXPECT_EQ(message("ordinary=8\r\nsolid=10\r\n"), "no error");
+    EXPECT_DOUBLE_EQ(o.type_height["solid"], 10.0);
+}
+
 TEST(BuildingGridder, MatchesAnIndependentPointInPolygonCount) {
     // Random star-shaped footprints with a star-shaped hole; the grid must agree
     // cell by cell with the core's even-odd contains().

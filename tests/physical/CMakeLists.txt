@@ -11,7 +11,7 @@
 set(CMDHUB_PHYSICAL_RANKS "1;2" CACHE STRING "MPI rank counts of the physical-check tests (tests/physical)")
 
 add_executable(physical-case physical_case.cpp)
-target_link_libraries(physical-case PRIVATE cmdhub_core nlohmann_json::nlohmann_json)
+target_link_libraries(physical-case PRIVATE cmdhub_core nlohmann_json::nlohmann_json fmt::fmt)
 
 if(TARGET cmdsolve AND TARGET cmdconvert AND TARGET cmd_solver_sph AND TARGET cmd_writer_particles
    AND TARGET cmd_reader_cmd)

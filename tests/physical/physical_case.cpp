@@ -52,6 +52,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include <fmt/printf.h>
+
+#include "cmdhub/cli.hpp"
 #include "cmdhub/cmd_file.hpp"
 #include "cmdhub/dataset.hpp"
 #include "cmdhub/error.hpp"
@@ -343,12 +346,6 @@ struct Checks {
     }
 };
 
-std::string fmt(const char* f, double a = 0, double b = 0, double c = 0, double d = 0) {
-    char buf[256];
-    std::snprintf(buf, sizeof buf, f, a, b, c, d);
-    return buf;
-}
-
 int check(Args args) {
     const fs::path cmd_path = args.take("--cmd"), model_path = args.take("--model"), run = args.take("--run");
     const int over = static_cast<int>(cmd::parse_integer(args.take("--over", "0"), "--over"));
@@ -500,9 +497,9 @@ int check(Args args) {
                 if (b >= 0) {
                     ++inside_here;
                     if (first_inside.empty())
-                        first_inside = snaps[k].filename().string() + " (t = " + fmt("%.4g", at.time) +
+                        first_inside = snaps[k].filename().string() + " (t = " + fmt::sprintf("%.4g", at.time) +
                                        " s): fluid id " + std::to_string(p.id[i]) + " at " +
-                                       fmt("(%.2f, %.2f, %.2f)", p.x[i], p.y[i], p.z[i]) +
+                                       fmt::sprintf("(%.2f, %.2f, %.2f)", p.x[i], p.y[i], p.z[i]) +
                                        (b > 0 ? " inside building " + std::to_string(b) : " inside the ground");
                 }
                 // Closest approach from above to the column tops around it (info).
@@ -562,9 +559,9 @@ int check(Args args) {
                 worst_reach_used = std::max(worst_reach_used, dist / reach);
                 if (dist > reach) {
                     if (vanish_ok)
-                        vanish_msg = "fluid id " + std::to_string(id) + " vanished between t = " + fmt("%.4g", prev_t) +
-                                     " and " + fmt("%.4g s", at.time) + ", last seen " +
-                                     fmt("(%.2f, %.2f, %.2f)", s[0], s[1], s[2]) + fmt(", %.2f m from an open side (reach %.2f m)", dist, reach);
+                        vanish_msg = "fluid id " + std::to_string(id) + " vanished between t = " + fmt::sprintf("%.4g", prev_t) +
+                                     " and " + fmt::sprintf("%.4g s", at.time) + ", last seen " +
+                                     fmt::sprintf("(%.2f, %.2f, %.2f)", s[0], s[1], s[2]) + fmt::sprintf(", %.2f m from an open side (reach %.2f m)", dist, reach);
                     vanish_ok = false;
                 }
             }
@@ -584,9 +581,9 @@ int check(Args args) {
                 xf = std::max(xf, s[0]);
                 zt = std::max(zt, s[2]);
             }
-            std::cout << fmt("  t = %5.2f s: %5.0f fluid, front x = %6.1f m, highest z = %5.1f m", at.time,
+            std::cout << fmt::sprintf("  t = %5.2f s: %5.0f fluid, front x = %6.1f m, highest z = %5.1f m", at.time,
                              static_cast<double>(cur.size()), xf, zt)
-                      << fmt(", max|v| = %.1f m/s, volume %+.2f %%", vmax, 100 * (vol + vol_removed - vol0) / vol0)
+                      << fmt::sprintf(", max|v| = %.1f m/s, volume %+.2f %%", vmax, 100 * (vol + vol_removed - vol0) / vol0)
                       << flow_line << "\n";
             next_summary += 0.25;
         }
@@ -599,10 +596,10 @@ int check(Args args) {
     // (a)
     C.result(inside_count == 0,
              "(a) no fluid particle inside a building or the ground in " + std::to_string(snaps.size()) +
-                 " snapshots (every " + fmt("%.4g s", dt_snap_max) + " at most, to t = " + fmt("%.4g s", t_last) + ")" +
+                 " snapshots (every " + fmt::sprintf("%.4g s", dt_snap_max) + " at most, to t = " + fmt::sprintf("%.4g s", t_last) + ")" +
                  (inside_count ? ": " + std::to_string(inside_count) + " particle-snapshots in " +
                                      std::to_string(inside_snaps) + " snapshots, first " + first_inside
-                               : fmt("; closest fluid above a column top %.3f d0", closest / d0)));
+                               : fmt::sprintf("; closest fluid above a column top %.3f d0", closest / d0)));
     C.result(static_cast<long>(snaps.size()) >= min_snaps,
              "(a) snapshots often enough: " + std::to_string(snaps.size()) + " >= " + std::to_string(min_snaps));
     // (b)
@@ -622,35 +619,35 @@ int check(Args args) {
     const double M0 = static_cast<double>(n0f) * m, M = static_cast<double>(last_fluid) * m,
                  Mout = static_cast<double>(removed) * m;
     C.result(std::abs(M + Mout - M0) <= 1e-9 * M0,
-             fmt("(b) fluid mass: %.6g kg in the domain + %.6g kg removed = %.6g kg, initial %.6g kg", M, Mout, M + Mout, M0) +
-                 fmt(" (m = rho0 d0^3 = %.4g kg)", m));
+             fmt::sprintf("(b) fluid mass: %.6g kg in the domain + %.6g kg removed = %.6g kg, initial %.6g kg", M, Mout, M + Mout, M0) +
+                 fmt::sprintf(" (m = rho0 d0^3 = %.4g kg)", m));
     std::string sides;
     for (const auto& [n, c] : removed_at) sides += (sides.empty() ? "" : ", ") + n + " " + std::to_string(c);
     C.result(vanish_ok, "(b) every vanished particle was within reach of an open side" +
-                            (vanish_ok ? fmt(" (worst %.0f %% of the reach)", 100 * worst_reach_used) : ": " + vanish_msg) +
+                            (vanish_ok ? fmt::sprintf(" (worst %.0f %% of the reach)", 100 * worst_reach_used) : ": " + vanish_msg) +
                             (sides.empty() ? "" : "; nearest side: " + sides));
     C.result(boundary_ok && removed_b == 0,
              "(b) boundary particles as in the model (count, ids, positions), none removed" +
                  (boundary_ok ? std::string() : ": " + boundary_msg));
-    C.result(worst_vol <= 0.03, fmt("(b) water volume sum(m/rho) incl. removed within %.2f %% of the initial (bar 3 %%)",
+    C.result(worst_vol <= 0.03, fmt::sprintf("(b) water volume sum(m/rho) incl. removed within %.2f %% of the initial (bar 3 %%)",
                                     100 * worst_vol));
     // (c)
     if (over) {
         C.result(fo.above_max >= static_cast<std::size_t>(min_over),
-                 "(c) over building " + std::to_string(over) + fmt(" (roof %.1f m): up to %.0f fluid particles above its roof", solid.roof.at(over), static_cast<double>(fo.above_max)) +
-                     fmt(", first at t = %.3g s (need >= %.0f)", fo.t_above, static_cast<double>(min_over)));
+                 "(c) over building " + std::to_string(over) + fmt::sprintf(" (roof %.1f m): up to %.0f fluid particles above its roof", solid.roof.at(over), static_cast<double>(fo.above_max)) +
+                     fmt::sprintf(", first at t = %.3g s (need >= %.0f)", fo.t_above, static_cast<double>(min_over)));
         C.result(fo.t_behind_after_above > 0 && fo.behind_max >= static_cast<std::size_t>(min_behind),
-                 "(c) over building " + std::to_string(over) + fmt(": fluid behind it after it was above the roof, first at t = %.3g s", fo.t_behind_after_above) +
-                     fmt(" (up to %.0f particles, need >= %.0f)", static_cast<double>(fo.behind_max), static_cast<double>(min_behind)));
+                 "(c) over building " + std::to_string(over) + fmt::sprintf(": fluid behind it after it was above the roof, first at t = %.3g s", fo.t_behind_after_above) +
+                     fmt::sprintf(" (up to %.0f particles, need >= %.0f)", static_cast<double>(fo.behind_max), static_cast<double>(min_behind)));
     }
     if (around) {
         C.result(fa.above_max == 0, "(c) around building " + std::to_string(around) +
-                                        fmt(" (roof %.1f m): never a fluid particle above its roof (max %.0f)", solid.roof.at(around), static_cast<double>(fa.above_max)));
+                                        fmt::sprintf(" (roof %.1f m): never a fluid particle above its roof (max %.0f)", solid.roof.at(around), static_cast<double>(fa.above_max)));
         C.result(fa.beside_max > 0, "(c) around building " + std::to_string(around) +
-                                        fmt(": fluid beside it, first at t = %.3g s (up to %.0f particles)", fa.t_beside, static_cast<double>(fa.beside_max)));
+                                        fmt::sprintf(": fluid beside it, first at t = %.3g s (up to %.0f particles)", fa.t_beside, static_cast<double>(fa.beside_max)));
         C.result(fa.behind_max >= static_cast<std::size_t>(min_behind),
                  "(c) around building " + std::to_string(around) +
-                     fmt(": fluid behind it, first at t = %.3g s (up to %.0f particles, need >= %.0f)", fa.t_behind,
+                     fmt::sprintf(": fluid behind it, first at t = %.3g s (up to %.0f particles, need >= %.0f)", fa.t_behind,
                          static_cast<double>(fa.behind_max), static_cast<double>(min_behind)));
     }
     std::cout << (C.failed ? "FAILED: " + std::to_string(C.failed) + " check(s)" : std::string("all checks passed")) << "\n";
@@ -734,7 +731,7 @@ int tamper(Args args) {
         rep["sph"]["fluid_particles"] = rep["sph"]["fluid_particles"].get<std::uint64_t>() - 1;
         std::ofstream(out / "report.json") << rep.dump(1) << "\n";
     }
-    std::cout << "physical-case: fluid id " << victim << " (" << fmt("%.1f", best) << " m from the edges) deleted from "
+    std::cout << "physical-case: fluid id " << victim << " (" << fmt::sprintf("%.1f", best) << " m from the edges) deleted from "
               << snaps[from].filename().string() << " on" << (args.a[2] == "drop-and-count" ? ", and counted as removed" : "")
               << " -> " << out.string() << "\n";
     return 0;
@@ -762,13 +759,5 @@ int run(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
-    try {
-        return run(argc, argv);
-    } catch (const cmd::OptionError& e) {
-        std::cerr << "physical-case: error: " << e.what() << "\n";
-        return 2;
-    } catch (const std::exception& e) {
-        std::cerr << "physical-case: error: " << e.what() << "\n";
-        return 1;
-    }
+    return cmd::run_tool("physical-case", [&] { return run(argc, argv); });
 }

@@ -5,9 +5,13 @@
 #include <cmath>
 #include <fstream>
 #include <sstream>
+#include <vector>
+
+#include <boost/program_options/parsers.hpp>
 
 #include "cmdhub/error.hpp"
 #include "cmdhub/options.hpp"
+#include "cmdhub/text.hpp"
 
 namespace cmd::terrain {
 
@@ -24,32 +28,50 @@ std::map<std::string, double> BuildingHeightOptions::default_type_heights() {
     return {{"ordinary", 6.0}, {"solid", 9.0}, {"shed_ordinary", 3.0}, {"shed_solid", 3.0}};
 }
 
+// An INI file without sections (Boost.Program_options' config file parser:
+// '#' comments, blank lines, `key = value`). The parser keeps no line
+// numbers, so they are found again for the messages: options come back in
+// file order, so one forward scan over the lines finds each.
 void parse_type_height_table(const std::string& text, const std::string& origin, BuildingHeightOptions& o) {
+    std::vector<std::string> lines;  // without comments, trimmed
+    {
+        std::istringstream in(text);
+        for (std::string l; std::getline(in, l);) {
+            if (auto h = l.find('#'); h != std::string::npos) l.erase(h);
+            lines.push_back(trim(l));
+        }
+    }
+    auto where = [&](std::size_t k) { return origin + ":" + std::to_string(k + 1); };
+    boost::program_options::parsed_options parsed(nullptr);
     std::istringstream in(text);
-    std::string line;
-    int no = 0;
-    while (std::getline(in, line)) {
-        ++no;
-        if (auto h = line.find('#'); h != std::string::npos) line.erase(h);
-        auto trim = [](std::string s) {
-            const auto a = s.find_first_not_of(" \t\r"), b = s.find_last_not_of(" \t\r");
-            return a == std::string::npos ? std::string() : s.substr(a, b - a + 1);
-        };
-        line = trim(line);
-        if (line.empty()) continue;
-        const auto eq = line.find('=');
-        const std::string where = origin + ":" + std::to_string(no);
-        if (eq == std::string::npos) throw InputError(where + ": expected 'type = height', got '" + line + "'");
-        const std::string type = trim(line.substr(0, eq)), value = trim(line.substr(eq + 1));
-        if (type.empty()) throw InputError(where + ": missing building type before '='");
+    try {
+        parsed = boost::program_options::parse_config_file(in, boost::program_options::options_description(),
+                                                           /*allow_unregistered=*/true);
+    } catch (const boost::program_options::error&) {
+        for (std::size_t k = 0; k < lines.size(); ++k)
+            if (!lines[k].empty() && lines[k].find('=') == std::string::npos)
+                throw InputError(where(k) + ": expected 'type = height', got '" + lines[k] + "'");
+        throw InputError(origin + ": not a table of 'type = height' lines");
+    }
+    std::size_t at = 0;  // the line of the option being read
+    for (const auto& opt : parsed.options) {
+        const std::string& type = opt.string_key;
+        while (at < lines.size() && trim(lines[at].substr(0, lines[at].find('='))) != type &&
+               !(lines[at].size() > 1 && lines[at][0] == '['))
+            ++at;
+        const std::string w = where(std::min(at, lines.size() - 1));
+        if (type.empty()) throw InputError(w + ": missing building type before '='");
+        if (type.find('.') != std::string::npos)
+            throw InputError(w + ": '" + type + "': a type height table has no [sections]");
         double h;
         try {
-            h = parse_real(value, "height of '" + type + "'");
+            h = parse_real(opt.value.empty() ? std::string() : opt.value[0], "height of '" + type + "'");
         } catch (const Error& e) {
-            throw InputError(where + ": " + e.what());
+            throw InputError(w + ": " + e.what());
         }
-        if (!(h >= 0) || !std::isfinite(h)) throw InputError(where + ": height of '" + type + "' must be >= 0 m");
+        if (!(h >= 0) || !std::isfinite(h)) throw InputError(w + ": height of '" + type + "' must be >= 0 m");
         o.type_height[type] = h;
+        ++at;
     }
 }
 
