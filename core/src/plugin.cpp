@@ -25,6 +25,8 @@ void rethrow_as_plugin_error(const PluginInfo& info) {
         throw;
     } catch (const PluginError& e) {
         throw;  // already names a plugin
+    } catch (const OptionError& e) {
+        throw OptionError(who + ": " + e.what());  // still a usage error (cli.hpp's exit code 2)
     } catch (const std::exception& e) {
         throw PluginError(who + ": " + e.what());
     } catch (...) {

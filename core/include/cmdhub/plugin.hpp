@@ -19,7 +19,7 @@
 #include "cmdhub/report.hpp"
 
 // Bump whenever a type crossing the plugin boundary changes layout or meaning.
-#define CMD_PLUGIN_ABI_VERSION_CORE 1
+#define CMD_PLUGIN_ABI_VERSION_CORE 2  // 2: OptionSet with optional options (issue 15)
 #ifndef CMD_PLUGIN_ABI_VERSION
 #define CMD_PLUGIN_ABI_VERSION CMD_PLUGIN_ABI_VERSION_CORE
 #endif
@@ -54,7 +54,8 @@ public:
     void set_info(const PluginInfo& i) { info_ = i; }
 
 protected:
-    // Rethrows any exception from `f` as a PluginError naming this plugin.
+    // Rethrows any exception from `f` as a PluginError naming this plugin (an
+    // OptionError as an OptionError naming it).
     template <class F>
     auto guarded(F&& f) -> decltype(f());
 
