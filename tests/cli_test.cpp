@@ -251,7 +251,7 @@ TEST_F(Cli, UnknownOptionListsValidOnes) {
                     " --dmd.dz 2",
                 t.path());
     EXPECT_NE(s.code, 0);
-    EXPECT_NE(s.err.find("neither the reader"), std::string::npos) << s.err;
+    EXPECT_NE(s.err.find("'dmd' is not the reader (cmd) or the writer (raster)"), std::string::npos) << s.err;
     auto u = sh(bin() + " --from cmd --to raster --frobnicate", t.path());
     EXPECT_NE(u.code, 0);
     EXPECT_TRUE(one_line(u.err)) << u.err;
@@ -294,4 +294,63 @@ TEST_F(Cli, PluginExceptionNamesThePluginAndLeavesNothing) {
     EXPECT_TRUE(one_line(r.err)) << r.err;
     EXPECT_NE(r.err.find("throwing writer: disk on fire"), std::string::npos) << r.err;
     EXPECT_FALSE(fs::exists(t / "o"));
+}
+
+// ---- issue 15: one convention for options and exit codes ------------------
+
+TEST_F(Cli, UsageErrorsExit2AndFailuresExit1) {
+    const std::string base = bin() + " --from cmd --to raster --input " + sample.string() + " --output " +
+                             (t / "o").string();
+    // Checked by the plugin itself, still a usage error.
+    auto p = sh(base + " --raster.precision 20", t.path());
+    EXPECT_EQ(p.code, 2) << p.err;
+    EXPECT_TRUE(one_line(p.err)) << p.err;
+    EXPECT_NE(p.err.find("raster.precision must be 0..12"), std::string::npos) << p.err;
+    EXPECT_EQ(sh(base + " --raster.precison 4", t.path()).code, 2);
+    EXPECT_EQ(sh(base + " --frobnicate", t.path()).code, 2);
+    EXPECT_EQ(sh(bin() + " --from cmd --to raster", t.path()).code, 2);
+    auto f = sh(bin() + " --from cmd --to raster --input " + (t / "nope.h5").string() + " --output " +
+                    (t / "o").string(),
+                t.path());
+    EXPECT_EQ(f.code, 1) << f.err;
+    EXPECT_FALSE(fs::exists(t / "o"));
+}
+
+TEST_F(Cli, AnOptionalOptionIsNotGivenUntilGiven) {
+    auto h = sh(bin() + " --help-plugin raster", t.path());
+    EXPECT_NE(h.out.find("--raster.layers <text> (optional)"), std::string::npos) << h.out;
+    EXPECT_NE(h.out.find("--raster.precision <integer> (default 3)"), std::string::npos) << h.out;
+    const std::string base = bin() + " --from cmd --to raster --input " + sample.string() + " --output ";
+    auto all = sh(base + (t / "all").string() + " --report " + (t / "all.json").string(), t.path());
+    ASSERT_EQ(all.code, 0) << all.err;
+    EXPECT_TRUE(fs::exists(t / "all" / "elevation.asc") && fs::exists(t / "all" / "building_height.asc"));
+    std::ifstream rj(t / "all.json");
+    const std::string report((std::istreambuf_iterator<char>(rj)), {});
+    EXPECT_NE(report.find("\"layers\": \"not given\""), std::string::npos) << report;
+    auto one = sh(base + (t / "one").string() + " --raster.layers elevation", t.path());
+    ASSERT_EQ(one.code, 0) << one.err;
+    EXPECT_TRUE(fs::exists(t / "one" / "elevation.asc"));
+    EXPECT_FALSE(fs::exists(t / "one" / "building_height.asc"));
+    // Given, but naming nothing: an error, not "all".
+    auto none = sh(base + (t / "none").string() + " --raster.layers=", t.path());
+    EXPECT_EQ(none.code, 2) << none.err;
+    EXPECT_NE(none.err.find("names no grid layer"), std::string::npos) << none.err;
+    EXPECT_FALSE(fs::exists(t / "none"));
+}
+
+TEST_F(Cli, TheSnakeCaseSpellingOfAnOptionWorksWithAWarning) {
+    const fs::path sheets = fs::path(CMDHUB_SOURCE_DIR) / "tools" / "demo-data" / "09LD013.dm";
+    auto r = sh(bin() + " --from dmd --to geojson --input " + sheets.string() + " --output " + (t / "gj").string() +
+                    " --dmd.grid_spacing none --dmd.grid_spacing none --dmd.join_tolerance 0.02 --report " +
+                    (t / "r.json").string(),
+                t.path());
+    ASSERT_EQ(r.code, 0) << r.err;
+    // One line per old spelling, however often it is given.
+    EXPECT_EQ(r.err,
+              "cmdconvert: warning: dmd: 'grid_spacing' is the old spelling of 'grid-spacing'; it will stop working\n"
+              "cmdconvert: warning: dmd: 'join_tolerance' is the old spelling of 'join-tolerance'; it will stop working\n");
+    std::ifstream rj(t / "r.json");
+    const auto j = nlohmann::json::parse(rj);
+    EXPECT_EQ(j["reader"]["options"]["grid-spacing"], "none");
+    EXPECT_EQ(j["warnings"].size(), 2u);
 }

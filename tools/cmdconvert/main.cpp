@@ -14,32 +14,12 @@
 #include "cmdhub/error.hpp"
 #include "cmdhub/registry.hpp"
 #include "cmdhub/report.hpp"
+#include "cmdhub/text.hpp"
 
 namespace fs = std::filesystem;
 namespace po = boost::program_options;
 
 namespace {
-
-void print_plugin_help(const cmd::PluginRecord& r) {
-    std::cout << r.info.name << " (" << cmd::to_string(r.info.kind) << ", version " << r.info.version << ")\n  "
-              << r.info.description << "\n  file: " << r.file.string() << "\n";
-    if (!r.info.extensions.empty()) {
-        std::cout << "  takes files ending in:";
-        for (const auto& e : r.info.extensions) std::cout << " " << e;
-        std::cout << "\n";
-    }
-    if (r.options.empty()) {
-        std::cout << "  no options\n";
-        return;
-    }
-    std::cout << "  options:\n";
-    for (const auto& o : r.options) {
-        std::cout << "    --" << r.info.name << "." << o.name << " <" << o.type << ">";
-        if (!o.default_text.empty()) std::cout << " (default " << o.default_text << ")";
-        if (o.repeatable) std::cout << " (repeatable)";
-        std::cout << "\n        " << o.help << "\n";
-    }
-}
 
 std::string join_options(const cmd::OptionSet& s) {
     std::string out;
@@ -51,109 +31,60 @@ int run(int argc, char** argv) {
     std::vector<cmd::PluginOption> plugin_opts;
     auto rest = cmd::split_plugin_options(argc, argv, plugin_opts);
 
-    std::string from, to, output, report_path;
-    std::vector<std::string> inputs, plugin_path, help_plugin;
+    std::string from, to, output;
+    std::vector<std::string> inputs;
+    cmd::ToolOptions tool;
     po::options_description desc(
         "cmdconvert: convert GIS data through the Common Modeling Data hub\n\n"
         "  cmdconvert --from READER --to WRITER --input PATH [--input PATH ...] --output PATH\n"
-        "             [--<plugin>.<option> VALUE ...] [--report FILE.json]\n\nOptions");
+        "             [--<plugin>.<option> VALUE ...] [--report FILE.json]\n\n"
+        "Exit status: 0 done, 1 the conversion failed, 2 a usage error (an unknown option, a bad value).\n\nOptions");
     desc.add_options()
-        ("help,h", "show this help")
-        ("version", "show the version")
-        ("list-plugins", "list every plugin found, with kind, version and file")
-        ("help-plugin", po::value(&help_plugin)->value_name("NAME"), "show a plugin's description and options")
         ("from", po::value(&from)->value_name("READER"), "reader plugin, e.g. dmd, cmd")
         ("to", po::value(&to)->value_name("WRITER"), "writer plugin, e.g. particles, geojson, raster, cmd")
         ("input,i", po::value(&inputs)->value_name("PATH"), "input file or folder (repeatable)")
-        ("output,o", po::value(&output)->value_name("PATH"), "output file or folder (as the writer takes)")
-        ("report", po::value(&report_path)->value_name("FILE.json"), "write what the conversion did as JSON")
-        ("plugin-path", po::value(&plugin_path)->value_name("DIR"),
-         "look for plugins here first (repeatable); then CMDHUB_PLUGIN_PATH, then <exe>/../lib/cmdhub/plugins")
-        ("quiet,q", "print errors only");
-    po::variables_map vm;
-    try {
-        po::store(po::command_line_parser(rest).options(desc).run(), vm);
-        po::notify(vm);
-    } catch (const po::error& e) {
-        std::cerr << "cmdconvert: error: " << e.what() << " (see cmdconvert --help)\n";
-        return 2;
-    }
-    if (vm.count("help")) {
+        ("output,o", po::value(&output)->value_name("PATH"), "output file or folder (as the writer takes)");
+    cmd::add_tool_options(desc, tool);
+    cmd::parse_tool_command_line(rest, desc, "cmdconvert");
+    if (tool.help) {
         std::cout << desc << "\nPlugin options are given as --<plugin>.<option> VALUE; "
                              "cmdconvert --help-plugin NAME lists them.\n";
         return 0;
     }
-    if (vm.count("version")) {
+    if (tool.version) {
         std::cout << "cmdconvert " << CMDHUB_VERSION << " (plugin ABI " << cmd::kPluginAbiVersion << ")\n";
         return 0;
     }
-    std::vector<fs::path> cli_path(plugin_path.begin(), plugin_path.end());
+    std::vector<fs::path> cli_path(tool.plugin_path.begin(), tool.plugin_path.end());
     cmd::PluginRegistry registry(cmd::PluginRegistry::default_search_path(cli_path));
 
-    if (vm.count("list-plugins")) {
-        std::vector<std::string> problems;
-        auto recs = registry.list(&problems);
-        std::cout << "kind    name            version   file\n";
-        for (const auto& r : recs) {
-            std::string k = cmd::to_string(r.info.kind), n = r.info.name, v = r.info.version;
-            k.resize(std::max<std::size_t>(k.size(), 7), ' ');
-            n.resize(std::max<std::size_t>(n.size(), 15), ' ');
-            v.resize(std::max<std::size_t>(v.size(), 9), ' ');
-            std::cout << k << " " << n << " " << v << " " << r.file.string() << "\n";
-        }
-        for (const auto& p : problems) std::cerr << "cmdconvert: warning: skipped " << p << "\n";
-        if (recs.empty()) {
+    if (tool.list_plugins) {
+        if (cmd::print_plugin_list(registry, "cmdconvert", std::cout, std::cerr) == 0) {
             std::string where;
             for (const auto& d : registry.search_path()) where += (where.empty() ? "" : ":") + d.string();
-            std::cerr << "cmdconvert: error: no plugins found (searched " << where << ")\n";
-            return 1;
+            throw cmd::PluginError("no plugins found (searched " + where + ")");
         }
         return 0;
     }
-    if (!help_plugin.empty()) {
-        for (const auto& name : help_plugin) {
-            bool any = false;
-            for (auto k : {cmd::PluginKind::Reader, cmd::PluginKind::Writer, cmd::PluginKind::Solver}) {
-                try {
-                    print_plugin_help(registry.describe(name, &k));
-                    any = true;
-                } catch (const cmd::PluginError& e) {
-                    if (std::string(e.what()).rfind("no plugin named", 0) != 0) throw;
-                }
-            }
-            if (!any) throw cmd::PluginError("no plugin named '" + name + "' (see cmdconvert --list-plugins)");
-        }
+    if (!tool.help_plugin.empty()) {
+        for (const auto& name : tool.help_plugin) cmd::print_plugin_help(registry, name, "cmdconvert", std::cout);
         return 0;
     }
 
-    if (from.empty() || to.empty() || inputs.empty() || output.empty()) {
-        std::cerr << "cmdconvert: error: --from, --to, --input and --output are required (see cmdconvert --help)\n";
-        return 2;
-    }
+    if (from.empty() || to.empty() || inputs.empty() || output.empty())
+        throw cmd::OptionError("--from, --to, --input and --output are required (see cmdconvert --help)");
 
     cmd::Report report;
-    report.quiet = vm.count("quiet") != 0;
+    report.quiet = tool.quiet;  // also silences the plugins' progress bars (cmd::Progress)
     cmd::Stopwatch total;
     auto reader = registry.reader(from);
     auto writer = registry.writer(to);
     cmd::OptionSet ropts(from), wopts(to);
     reader->declare_options(ropts);
     writer->declare_options(wopts);
-    for (const auto& o : plugin_opts) {
-        bool r = o.plugin == from, w = o.plugin == to;
-        if (!r && !w)
-            throw cmd::OptionError("option --" + o.plugin + "." + o.name + ": '" + o.plugin +
-                                   "' is neither the reader (" + from + ") nor the writer (" + to + ")");
-        if (r && w) {  // same name for both (e.g. cmd): whichever declares it
-            if (ropts.has(o.name)) ropts.set(o.name, o.value);
-            if (wopts.has(o.name)) wopts.set(o.name, o.value);
-            if (!ropts.has(o.name) && !wopts.has(o.name))
-                throw cmd::OptionError("unknown option '" + o.plugin + "." + o.name + "'; " + ropts.valid_list() +
-                                       "; " + wopts.valid_list());
-        } else {
-            (r ? ropts : wopts).set(o.name, o.value);
-        }
-    }
+    cmd::apply_plugin_options(plugin_opts, {{"reader", &ropts}, {"writer", &wopts}});
+    const auto warnings = cmd::option_warnings("cmdconvert", {&ropts, &wopts});
+    for (const auto& w : warnings) std::cerr << w << "\n";
     // Fail before reading if the output cannot be written.
     fs::path out(output);
     fs::path parent = out.has_parent_path() ? out.parent_path() : fs::path(".");
@@ -169,6 +100,7 @@ int run(int argc, char** argv) {
     J["output"] = output;
     J["reader"] = {{"name", from}, {"version", reader->info().version}, {"options", ropts.values()}};
     J["writer"] = {{"name", to}, {"version", writer->info().version}, {"options", wopts.values()}};
+    if (!warnings.empty()) J["warnings"] = warnings;
 
     cmd::Context ctx{report};
     std::vector<fs::path> in(inputs.begin(), inputs.end());
@@ -192,18 +124,18 @@ int run(int argc, char** argv) {
     }
     J["crs_epsg"] = data.meta.crs_epsg;
     report.say("read " + std::to_string(data.shapes.size()) + " shape and " + std::to_string(data.grids.size()) +
-               " grid layers with " + from + " in " + std::to_string(t_read).substr(0, 5) + " s:" + layers.str());
+               " grid layers with " + from + " in " + cmd::to_fixed(t_read, 3) + " s:" + layers.str());
 
     cmd::Stopwatch tw;
     writer->write(data, out, ctx);
     double t_write = tw.seconds();
     J["timings"] = {{"read_s", t_read}, {"write_s", t_write}, {"total_s", total.seconds()}};
     J["peak_memory_bytes"] = cmd::peak_memory_bytes();
-    report.say("wrote " + output + " with " + to + " in " + std::to_string(t_write).substr(0, 5) + " s (peak memory " +
+    report.say("wrote " + output + " with " + to + " in " + cmd::to_fixed(t_write, 3) + " s (peak memory " +
                std::to_string(cmd::peak_memory_bytes() >> 20) + " MiB)");
-    if (!report_path.empty()) {
-        report.write(report_path);
-        report.say("report: " + report_path);
+    if (!tool.report.empty()) {
+        report.write(tool.report);
+        report.say("report: " + tool.report);
     }
     return 0;
 }
@@ -211,13 +143,5 @@ int run(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
-    try {
-        return run(argc, argv);
-    } catch (const cmd::OptionError& e) {
-        std::cerr << "cmdconvert: error: " << e.what() << "\n";
-        return 2;
-    } catch (const std::exception& e) {
-        std::cerr << "cmdconvert: error: " << e.what() << "\n";
-        return 1;
-    }
+    return cmd::run_tool("cmdconvert", [&] { return run(argc, argv); });
 }

@@ -2,7 +2,7 @@
 # End-to-end checks of cmdsolve with the sph plugin (run by ctest; needs
 # MPIEXEC, CMDSOLVE, SPH_MODEL and CMDHUB_PLUGIN_PATH in the environment).
 #   test_cmdsolve.sh poiseuille WORKDIR [NP]   model -> mpirun -np NP cmdsolve -> compare
-#   test_cmdsolve.sh errors WORKDIR [NP]       bad input gives one line and exit 1
+#   test_cmdsolve.sh errors WORKDIR [NP]       bad input gives one line and exit 1 (2 for usage errors)
 #   test_cmdsolve.sh series WORKDIR [NP]       a 1 s Poiseuille run with 3 snapshots in WORKDIR/run,
 #                                              for the ParaView check of its snapshots.xmf
 # (errors: without NP cmdsolve runs as a single process, with NP under mpirun -q)
@@ -48,7 +48,8 @@ if [ "$what" = series ]; then
   exit 0
 fi
 
-# errors: each must exit 1 with exactly one line on stderr, starting "cmdsolve: error:".
+# errors: each must exit 1 (WANT=2 for usage errors: an unknown key, a bad
+# value) with exactly one line on stderr, starting "cmdsolve: error:".
 "$SPH_MODEL" make poiseuille --d0 1 --output "$work/model.h5" >/dev/null || fail "model"
 check() {  # name, expected text, cmdsolve args...
   local name=$1 text=$2; shift 2
@@ -59,19 +60,19 @@ check() {  # name, expected text, cmdsolve args...
     timeout 120 "$CMDSOLVE" "$@" >"$work/$name.out" 2>"$work/$name.err"
   fi
   local rc=$?
-  [ $rc -eq 1 ] || fail "$name: exit $rc, expected 1"
+  [ $rc -eq "${WANT:-1}" ] || fail "$name: exit $rc, expected ${WANT:-1}"
   [ "$(wc -l <"$work/$name.err")" -eq 1 ] || { cat "$work/$name.err"; fail "$name: not one line"; }
   grep -q '^cmdsolve: error: ' "$work/$name.err" || fail "$name: no 'cmdsolve: error:' prefix"
   grep -qF -- "$text" "$work/$name.err" || { cat "$work/$name.err"; fail "$name: message lacks '$text'"; }
 }
 printf '[fluid]\nrho0 = 1000\nrh0 = 3\n' >"$work/unknown.ini"
-check unknown_key "unknown.ini: unknown key 'fluid.rh0'; valid keys of sph: time.end" \
+WANT=2 check unknown_key "unknown.ini: unknown key 'fluid.rh0'; valid keys of sph: time.end" \
   --solver sph --model "$work/model.h5" --case "$work/unknown.ini" --output "$work/r1"
 printf '[time]\nend = soon\n' >"$work/badvalue.ini"
-check bad_value "badvalue.ini" --solver sph --model "$work/model.h5" --case "$work/badvalue.ini" --output "$work/r2"
+WANT=2 check bad_value "badvalue.ini" --solver sph --model "$work/model.h5" --case "$work/badvalue.ini" --output "$work/r2"
 check no_model "nothere.h5" --solver sph --model "$work/nothere.h5" --case "$here/cases/poiseuille.ini" --output "$work/r3"
 check no_solver "no solver plugin named 'nosuch'" --solver nosuch --model "$work/model.h5" --case "$here/cases/poiseuille.ini" --output "$work/r4"
-check bad_cli_key "unknown key 'time.ends'" --solver sph --model "$work/model.h5" --case "$here/cases/poiseuille.ini" \
+WANT=2 check bad_cli_key "unknown key 'time.ends'" --solver sph --model "$work/model.h5" --case "$here/cases/poiseuille.ini" \
   --output "$work/r5" --sph.time.ends 3
 # A fault: a step 100 times too long blows the run up; the line names the step and particle.
 check fault "last good snapshot" --solver sph --model "$work/model.h5" --case "$here/cases/poiseuille.ini" \
