@@ -320,6 +320,10 @@ TEST(ContourElevationInference, IntervalFromLabelledContoursOrMapLevelOrError) {
     EXPECT_THROW(infer_contour_elevations(b2, nullptr, o), OptionError);
     o.dz = std::nan("");
     EXPECT_THROW(infer_contour_elevations(b2, nullptr, o), OptionError);
+    o.dz = 0.0;  // issue 15: a given 0 is refused, not taken for "not given"
+    EXPECT_THROW(infer_contour_elevations(b2, nullptr, o), OptionError);
+    o.dz.reset();
+    EXPECT_EQ(infer_contour_elevations(b2, nullptr, o).dz_source, "map level");
     ShapeLayer empty;
     InferenceOptions o2;
     auto re = infer_contour_elevations(empty, nullptr, o2);

@@ -11,18 +11,13 @@
 
 #include "cmdhub/error.hpp"
 #include "cmdhub/report.hpp"
+#include "cmdhub/text.hpp"
 
 namespace cmd::dm {
 
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-
-std::string fmt(const char* f, double a) {
-    char b[64];
-    std::snprintf(b, sizeof b, f, a);
-    return b;
-}
 
 struct SheetRect {
     double x0, y0, x1, y1;
@@ -139,7 +134,7 @@ TerrainResult apply_terrain(Dataset& ds, const std::vector<File>& files, const M
         for (const auto& f : files)
             for (const auto& s : f.sheets) level_dz.insert(map_level_contour_interval(s.header.map_level));
         // Sheets of different levels imply no single interval: estimate or ask.
-        io.map_level_dz = level_dz.size() == 1 ? *level_dz.begin() : 0.0;
+        if (level_dz.size() == 1 && *level_dz.begin() > 0) io.map_level_dz = *level_dz.begin();
         // The truth: dmgen files, and the stored z when --dmd.ignore-contour-z hides it.
         std::vector<double> truth;
         std::size_t from_file = 0, from_sheet = 0;
@@ -159,7 +154,13 @@ TerrainResult apply_terrain(Dataset& ds, const std::vector<File>& files, const M
                            : from_sheet           ? "stored z (--dmd.ignore-contour-z)"
                                                   : "none matched";
         }
-        auto r = terrain::infer_contour_elevations(*contours, points, io, truth.empty() ? nullptr : &truth);
+        terrain::InferenceResult r;
+        try {
+            r = terrain::infer_contour_elevations(*contours, points, io, truth.empty() ? nullptr : &truth);
+        } catch (const InputError& e) {
+            // The core names no reader's options: say which one gives the interval.
+            throw InputError(std::string(e.what()) + (io.dz ? "" : " (--dmd.dz)"));
+        }
         res.inference = r.to_json();
         res.inference["mode"] = o.inference;
         if (!truth.empty()) {
@@ -167,7 +168,7 @@ TerrainResult apply_terrain(Dataset& ds, const std::vector<File>& files, const M
             res.inference["truth_contours"] = from_file + from_sheet;
         }
         std::string line = "dmd: " + r.summary() + " (" + o.inference + ", " + std::to_string(r.iterations) +
-                           " passes, " + fmt("%.3f", r.seconds) + " s)";
+                           " passes, " + to_fixed(r.seconds, 3) + " s)";
         if (!truth.empty()) line += "; truth: " + truth_source;
         res.lines.push_back(line);
     } else {
@@ -237,13 +238,13 @@ TerrainResult apply_terrain(Dataset& ds, const std::vector<File>& files, const M
           << o.grid_method;
         if (go.method == terrain::GridMethod::Tension)
             l << " T " << o.tension << (o.tension_edges_only ? " (edges only)" : "");
-        l << ", " << samples.size() << " samples, " << fmt("%.3f", secs) << " s";
+        l << ", " << samples.size() << " samples, " << to_fixed(secs, 3) << " s";
         if (have_truth_files) {
             const auto e = terrain::grid_error(ds.grids["elevation"], dmgen_terrain(o.truths[0]), samples);
             res.grid["error"] = e.to_json();
-            l << "; error vs the analytic terrain: RMS " << fmt("%.3f", e.rms_hull) << " m, max "
-              << fmt("%.3f", e.max_hull) << " m inside the samples' hull; RMS " << fmt("%.3f", e.rms_all)
-              << " m, max " << fmt("%.3f", e.max_all) << " m over the grid";
+            l << "; error vs the analytic terrain: RMS " << to_fixed(e.rms_hull, 3) << " m, max "
+              << to_fixed(e.max_hull, 3) << " m inside the samples' hull; RMS " << to_fixed(e.rms_all, 3)
+              << " m, max " << to_fixed(e.max_all, 3) << " m over the grid";
         }
         res.lines.push_back(l.str());
     }
@@ -307,7 +308,7 @@ TerrainResult apply_terrain(Dataset& ds, const std::vector<File>& files, const M
         }
         res.buildings["truth"] = {{"cells", cells}, {"cells_with_truth_height", right}, {"max_error", maxerr}};
         l << "; vs truth: " << right << " of " << cells << " footprint cells at the true height (max error "
-          << fmt("%.2f", maxerr) << " m)";
+          << to_fixed(maxerr, 2) << " m)";
     }
     ds.grids["building_height"] = std::move(bg.height);
     ds.grids["building_id"] = std::move(bg.id);

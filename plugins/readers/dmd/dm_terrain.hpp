@@ -21,7 +21,7 @@ namespace cmd::dm {
 
 struct TerrainOptions {
     std::string inference = "paper";  // paper | extended | none
-    double dz = 0;                    // 0: estimate from contours with z, else from the map level
+    std::optional<double> dz;         // not given: estimate from contours with z, else from the map level
     std::string grid_method = "tension";
     double grid_spacing = 5;          // m; 0: no grids
     double tension = 0.35;

@@ -5,11 +5,13 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <set>
 #include <sstream>
 
 #include "cmdhub/error.hpp"
 #include "cmdhub/plugin.hpp"
+#include "cmdhub/text.hpp"
 #include "dm_dataset.hpp"
 #include "dm_format.hpp"
 #include "dm_terrain.hpp"
@@ -28,9 +30,9 @@ public:
         o.add("datum", "geodetic datum of the plane rectangular coordinates: JGD2011 (EPSG 6669-6687) or "
                        "JGD2000 (EPSG 2443-2461); the DM records do not say which",
               datum_, "JGD2011");
-        o.add("zone", "plane rectangular zone 1-19; 0 takes it from the first two digits of the sheet id "
+        o.add("zone", "plane rectangular zone 1-19; not given: from the first two digits of the sheet id "
                       "(or of the file name)",
-              zone_, 0);
+              zone_);
         o.add("join-tolerance", "distance (m) within which end points of pieces cut at a shared sheet edge "
                                 "are joined",
               join_tolerance_, 0.01);
@@ -45,28 +47,29 @@ public:
                            "(a)-(c), iterated, with the consistency guard), extended (also higher neighbours and "
                            "closed-ring nesting), none",
               inference_, "paper");
-        o.add("dz", "main contour interval, m; 0 estimates it from contours that carry z (most common "
+        o.add("dz", "main contour interval, m; not given: estimated from contours that carry z (most common "
                     "difference), else from the map level (1000: 1 m, 2500: 2 m, 5000: 5 m)",
-              dz_, 0.0);
+              dz_);
         o.add("grid-method", "elevation gridder: tension (Smith & Wessel splines in tension, no overshoot at sheet "
                              "edges), mincurv (Briggs minimum curvature), nearest (nearest sample + 3x3 mean, the "
                              "paper's)",
               grid_method_, "tension");
-        o.add("grid-spacing", "cell size of the elevation and building grids, m; 0 or none: no grids", grid_spacing_,
+        o.add("grid-spacing", "cell size of the elevation and building grids, m; none: no grids", grid_spacing_,
               "5");
         o.add("tension", "tension factor T in [0, 1] of --dmd.grid-method tension", tension_, 0.35);
         o.add("tension-edges-only", "tension only through the edge condition, minimum curvature inside (the "
                                     "default: as accurate as mincurv inside, no overshoot at edges without data); "
                                     "false: tension everywhere",
               tension_edges_only_, true);
-        o.add("extent", "grid extent xmin,ymin,xmax,ymax (m, x east, y north); default: the sheets' extent",
-              extent_, "");
+        o.add("extent", "grid extent xmin,ymin,xmax,ymax (m, x east, y north); not given: the sheets' extent",
+              extent_);
         o.add("floor-height", "m per floor: height of a building with floors; the default type heights are "
                               "floors of it (ordinary 2, solid 3, sheds 1)",
               floor_height_, 3.0);
         o.add("type-heights", "building height by type where the data has neither height nor floors: a file of "
-                              "'type = height' lines, or inline 'ordinary=6,solid=12'; replaces the entries it names",
-              type_heights_, "");
+                              "'type = height' lines, or inline 'ordinary=6,solid=12'; replaces the entries it names; "
+                              "not given: the floor-height table",
+              type_heights_);
         o.add("sheds", "wall-less buildings (shed_ordinary, shed_solid): solid (drawn as blocks) or skip", sheds_,
               "solid");
         o.add_repeatable("truth", "a dmgen ground-truth JSON file: count wrong contour labels and the grid's "
@@ -97,8 +100,9 @@ private:
         } else {
             throw cmd::OptionError("dmd: option datum: '" + datum_ + "' is not JGD2011 or JGD2000");
         }
-        if (zone_ < 0 || zone_ > 19)
-            throw cmd::OptionError("dmd: option zone: " + std::to_string(zone_) + " is not a zone 1-19 (or 0)");
+        if (zone_ && (*zone_ < 1 || *zone_ > 19))
+            throw cmd::OptionError("dmd: option zone: " + std::to_string(*zone_) +
+                                   " is not a zone 1-19 (leave it out to take it from the sheet id)");
         if (!(join_tolerance_ > 0))
             throw cmd::OptionError("dmd: option join-tolerance: must be > 0 m");
         if (!(outside_tolerance_ >= 0))
@@ -109,7 +113,7 @@ private:
         mo.ignore_contour_z = ignore_contour_z_;
         mo.join_tolerance = join_tolerance_;
         mo.arc_step_deg = arc_step_;
-        mo.zone = zone_;
+        mo.zone = zone_.value_or(0);  // MapOptions: 0 = from the sheet id
 
         cmd::Stopwatch clock;
         std::vector<cmd::dm::File> files;
@@ -131,11 +135,11 @@ private:
 
         std::ostringstream optline;
         optline << "ignore-contour-z=" << (ignore_contour_z_ ? "true" : "false") << "; datum=" << datum_
-                << "; zone=" << zone_ << "; join-tolerance=" << join_tolerance_ << "; arc-step=" << arc_step_
-                << "; outside-tolerance=" << outside_tolerance_ << "; inference=" << inference_ << "; dz=" << dz_
+                << "; zone=" << (zone_ ? std::to_string(*zone_) : "not given") << "; join-tolerance=" << join_tolerance_ << "; arc-step=" << arc_step_
+                << "; outside-tolerance=" << outside_tolerance_ << "; inference=" << inference_ << "; dz=" << (dz_ ? cmd::to_text(*dz_, 15) : "not given")
                 << "; grid-method=" << grid_method_ << "; grid-spacing=" << grid_spacing_ << "; tension=" << tension_
-                << "; tension-edges-only=" << (tension_edges_only_ ? "true" : "false") << "; extent=" << extent_
-                << "; floor-height=" << floor_height_ << "; type-heights=" << type_heights_ << "; sheds=" << sheds_;
+                << "; tension-edges-only=" << (tension_edges_only_ ? "true" : "false") << "; extent=" << extent_.value_or("not given")
+                << "; floor-height=" << floor_height_ << "; type-heights=" << type_heights_.value_or("not given") << "; sheds=" << sheds_;
         std::string sheet_ids;
         nlohmann::json jfiles = nlohmann::json::array();
         for (const auto& f : files) {
@@ -247,8 +251,8 @@ private:
         if (inference_ != "paper" && inference_ != "extended" && inference_ != "none")
             throw cmd::OptionError("dmd: option inference: '" + inference_ + "' is not paper, extended or none");
         t.inference = inference_;
-        if (!(dz_ >= 0) || !std::isfinite(dz_))
-            throw cmd::OptionError("dmd: option dz: must be a positive number of metres (or 0 to estimate it)");
+        if (dz_ && (!(*dz_ > 0) || !std::isfinite(*dz_)))
+            throw cmd::OptionError("dmd: option dz: must be a positive number of metres (leave it out to estimate it)");
         t.dz = dz_;
         if (grid_method_ != "nearest" && grid_method_ != "mincurv" && grid_method_ != "tension")
             throw cmd::OptionError("dmd: option grid-method: '" + grid_method_ +
@@ -258,19 +262,19 @@ private:
             t.grid_spacing = 0;
         } else {
             t.grid_spacing = cmd::parse_real(grid_spacing_, "dmd: option grid-spacing");
-            if (!(t.grid_spacing >= 0) || !std::isfinite(t.grid_spacing))
-                throw cmd::OptionError("dmd: option grid-spacing: must be > 0 m, or 0 / none for no grids");
+            if (!(t.grid_spacing > 0) || !std::isfinite(t.grid_spacing))
+                throw cmd::OptionError("dmd: option grid-spacing: must be > 0 m, or none for no grids");
         }
         if (!(tension_ >= 0 && tension_ <= 1))
             throw cmd::OptionError("dmd: option tension: must be in [0, 1]");
         t.tension = tension_;
         t.tension_edges_only = tension_edges_only_;
-        if (!extent_.empty()) {
-            const auto v = cmd::parse_real_list(extent_, "dmd: option extent");
+        if (extent_) {
+            const auto v = cmd::parse_real_list(*extent_, "dmd: option extent");
             if (v.size() != 4)
-                throw cmd::OptionError("dmd: option extent: '" + extent_ + "' is not xmin,ymin,xmax,ymax");
+                throw cmd::OptionError("dmd: option extent: '" + *extent_ + "' is not xmin,ymin,xmax,ymax");
             if (!(v[2] > v[0] && v[3] > v[1]))
-                throw cmd::OptionError("dmd: option extent: '" + extent_ + "' needs xmax > xmin and ymax > ymin");
+                throw cmd::OptionError("dmd: option extent: '" + *extent_ + "' needs xmax > xmin and ymax > ymin");
             t.extent = cmd::terrain::Extent{v[0], v[1], v[2], v[3]};
         }
         if (!(floor_height_ > 0) || !std::isfinite(floor_height_))
@@ -282,18 +286,19 @@ private:
                                    {"shed_ordinary", floor_height_},
                                    {"shed_solid", floor_height_}};
         t.buildings.unknown_type_height = 2 * floor_height_;
-        if (!type_heights_.empty()) {
+        if (type_heights_) {
+            const std::string& th = *type_heights_;
             std::error_code ec;
             try {
-                if (std::filesystem::is_regular_file(type_heights_, ec)) {
-                    cmd::terrain::read_type_height_table(type_heights_, t.buildings);
-                } else if (type_heights_.find('=') != std::string::npos) {
-                    std::string text = type_heights_;
+                if (std::filesystem::is_regular_file(th, ec)) {
+                    cmd::terrain::read_type_height_table(th, t.buildings);
+                } else if (th.find('=') != std::string::npos) {
+                    std::string text = th;
                     std::replace(text.begin(), text.end(), ',', '\n');
                     std::replace(text.begin(), text.end(), ';', '\n');
                     cmd::terrain::parse_type_height_table(text, "--dmd.type-heights", t.buildings);
                 } else {
-                    throw cmd::OptionError("'" + type_heights_ + "' is neither a file nor 'type=height,...'");
+                    throw cmd::OptionError("'" + th + "' is neither a file nor 'type=height,...'");
                 }
             } catch (const cmd::Error& e) {
                 throw cmd::OptionError(std::string("dmd: option type-heights: ") + e.what());
@@ -322,12 +327,14 @@ private:
 
     bool ignore_contour_z_ = false;
     std::string datum_;
-    int zone_ = 0;
+    std::optional<int> zone_;
     double join_tolerance_ = 0.01;
     double arc_step_ = 5.0;
     double outside_tolerance_ = 1.0;
-    std::string inference_, grid_method_, grid_spacing_, extent_, type_heights_, sheds_;
-    double dz_ = 0, tension_ = 0.35, floor_height_ = 3.0;
+    std::string inference_, grid_method_, grid_spacing_, sheds_;
+    std::optional<std::string> extent_, type_heights_;
+    std::optional<double> dz_;
+    double tension_ = 0.35, floor_height_ = 3.0;
     bool tension_edges_only_ = true;
     std::vector<std::string> truth_;
 };

@@ -3,33 +3,39 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <optional>
 
 #include "cmdhub/atomic_output.hpp"
 #include "cmdhub/crs.hpp"
 #include "cmdhub/error.hpp"
 #include "cmdhub/plugin.hpp"
+#include "cmdhub/text.hpp"
 
 namespace fs = std::filesystem;
 
 namespace {
 
 class RasterWriter : public cmd::Writer {
-    std::string layers_;
+    std::optional<std::string> layers_;
     int precision_ = 3;
 
     void declare_options(cmd::OptionSet& o) override {
-        o.add("layers", "comma-separated grid layers to write (default: all)", layers_, std::string());
+        o.add("layers", "comma-separated grid layers to write; not given: all", layers_);
         o.add("precision", "decimals written per value", precision_, 3);
     }
 
     void do_write(const cmd::Dataset& d, const fs::path& out, cmd::Context& ctx) override {
         if (precision_ < 0 || precision_ > 12) throw cmd::OptionError("raster.precision must be 0..12");
-        std::vector<std::string> wanted;
-        for (std::size_t s = 0; s < layers_.size();) {
-            auto e = layers_.find(',', s);
-            if (e == std::string::npos) e = layers_.size();
-            if (e > s) wanted.push_back(layers_.substr(s, e - s));
-            s = e + 1;
+        std::vector<std::string> wanted;  // empty: all
+        if (layers_) {
+            const std::string& l = *layers_;
+            for (std::size_t s = 0; s < l.size();) {
+                auto e = l.find(',', s);
+                if (e == std::string::npos) e = l.size();
+                if (e > s) wanted.push_back(cmd::trim(l.substr(s, e - s)));
+                s = e + 1;
+            }
+            if (wanted.empty()) throw cmd::OptionError("raster.layers: '" + l + "' names no grid layer (leave the option out for all)");
         }
         for (const auto& w : wanted)
             if (!d.grids.count(w)) throw cmd::OptionError("raster.layers: no grid layer '" + w + "' in the data");

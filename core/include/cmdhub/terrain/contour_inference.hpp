@@ -10,6 +10,7 @@
 // complete contours (z on the contour interval, one candidate, no conflict).
 // A skipped contour is always better than a wrong one.
 #include <cstddef>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -28,14 +29,13 @@ const char* to_string(InferenceMode);
 
 struct InferenceOptions {
     InferenceMode mode = InferenceMode::Paper;
-    // Main contour interval, m (--dmd.dz). > 0 overrides; 0 = not given:
-    // estimated from contours that carry z (most common difference), else
-    // map_level_dz. Negative or NaN is an OptionError. (A reader that wants
-    // an explicit "--dmd.dz 0" refused checks OptionSet::given itself.)
-    double dz = 0;
+    // Main contour interval, m (a reader's option). Not given: estimated
+    // from contours that carry z (most common difference), else
+    // map_level_dz. Given, it must be > 0 (else an OptionError).
+    std::optional<double> dz;
     // The interval the map level implies (e.g. 2 m at level 2500), given by
-    // the reader; 0 when unknown.
-    double map_level_dz = 0;
+    // the reader when it knows one.
+    std::optional<double> map_level_dz;
     // End points closer than this join contours (preparation), m.
     double join_tolerance = 0.01;
     // A point's z this close to a multiple of dz is "on" that level, m.
@@ -48,17 +48,18 @@ struct InferenceOptions {
     int index_every = 5;
     // Extended, nesting: a closed contour that is not marked depression_*
     // encloses higher ground (the map convention; DM codes depressions
-    // apart). Used only when the layer carries kinds. Off by default: dmgen's
-    // full sheet has a small unmarked pit (a ring at 4 m round a 3.22 m spot
-    // height) that it labelled wrongly. Turn on for data known to mark every
-    // depression.
+    // apart). Used only when the layer carries kinds. Off by default: a map
+    // may leave a small pit unmarked (a synthetic test sheet has a ring at 4 m
+    // round a 3.22 m spot height), which this rule labels wrongly. Turn on
+    // for data known to mark every depression.
     bool rings_enclose_higher_ground = false;
     // Extended, adjacency: a contour with no contour between it and a
     // labelled one is on that level or one dz away, which with index
     // regularity often leaves one level. Off by default: it trusts that no
     // contour is missing between them, and real sheets omit main contours
-    // (on steep slopes, or in a sheet excerpt); on 02JF711 with main contours
-    // absent it gave wrong labels. The count check of (c) catches that case.
+    // (on steep slopes, or in a sheet excerpt); on a real sheet with main
+    // contours absent it gave wrong labels. The count check of (c) catches
+    // that case.
     bool adjacency = false;
 };
 
@@ -94,7 +95,9 @@ struct InferenceResult {
 // node has z, else attribute `z`. `truth` (may be null): per feature of
 // `contours`, the true z (NaN where unknown) to count wrong labels against.
 // Throws OptionError for dz <= 0 given, InputError when dz cannot be found
-// and some contour needs it. An empty layer gives an empty result.
+// and some contour needs it (the message asks for the contour interval; the
+// reader says which of its options gives it). An empty layer gives an empty
+// result.
 InferenceResult infer_contour_elevations(ShapeLayer& contours, const ShapeLayer* points,
                                          const InferenceOptions& options,
                                          const std::vector<double>* truth = nullptr);

@@ -1054,13 +1054,15 @@ TEST(DmdTerrain, RealExcerptsWithStoredZHiddenGiveNoWrongLabel) {
         fs::path file;
         std::string dz;
     };
-    for (const auto& c : {Case{data_dir() / "02JF711_records1-6878.dm.part", "0"},
-                          Case{data_dir() / "02JF711_records1-6878.dm.part", "2"}, Case{p613, "0"}, Case{p613, "2"}}) {
+    // (dz "": not given, estimated)
+    for (const auto& c : {Case{data_dir() / "02JF711_records1-6878.dm.part", ""},
+                          Case{data_dir() / "02JF711_records1-6878.dm.part", "2"}, Case{p613, ""}, Case{p613, "2"}}) {
         for (const std::string mode : {"paper", "extended"}) {
             nlohmann::json rep;
-            Dataset ds = read_with({c.file},
-                                   {{"ignore-contour-z", "true"}, {"inference", mode}, {"dz", c.dz}, {"grid-spacing", "none"}},
-                                   &rep);
+            std::vector<std::pair<std::string, std::string>> opts = {
+                {"ignore-contour-z", "true"}, {"inference", mode}, {"grid-spacing", "none"}};
+            if (!c.dz.empty()) opts.push_back({"dz", c.dz});
+            Dataset ds = read_with({c.file}, opts, &rep);
             const auto& j = rep["dmd"]["inference"];
             SCOPED_TRACE(c.file.filename().string() + " dz " + c.dz + " " + mode + ": " + j.dump());
             EXPECT_EQ(j["truth_source"].get<std::string>(), "stored z (--dmd.ignore-contour-z)");
@@ -1265,6 +1267,10 @@ TEST(DmdTerrain, BadOptionsGiveOneClearLine) {
     const std::vector<std::pair<std::string, std::string>> cases = {
         {"--dmd.inference smart", "option inference: 'smart' is not paper, extended or none"},
         {"--dmd.dz -2", "option dz: must be a positive number"},
+        // Issue 15: 0 is a value, not "estimate it" (that is leaving the option out).
+        {"--dmd.dz 0", "option dz: must be a positive number of metres (leave it out to estimate it)"},
+        {"--dmd.zone 0", "option zone: 0 is not a zone 1-19 (leave it out to take it from the sheet id)"},
+        {"--dmd.grid-spacing 0", "option grid-spacing: must be > 0 m, or none for no grids"},
         {"--dmd.grid-method kriging", "option grid-method: 'kriging' is not nearest, mincurv or tension"},
         {"--dmd.grid-spacing fine", "grid-spacing: 'fine' is not a finite number"},
         {"--dmd.grid-spacing -5", "option grid-spacing: must be > 0 m"},
