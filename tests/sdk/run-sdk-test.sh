@@ -20,11 +20,13 @@ ls "$tmp/plugin/libcmd_reader_xyz.so"
 if grep -Ei 'mpi|hdf5|eigen' "$tmp/plugin/compile_commands.json"; then
   echo "FAIL: the plugin's compile line names MPI, HDF5 or Eigen (above): cmdhub::core passes them on"; exit 1
 fi
+# (one translation unit with them all: as fast as one header)
 for h in "$tmp/prefix/include/cmdhub/"*.hpp "$tmp/prefix/include/cmdhub/"*/*.hpp; do
   case "$(basename "$h")" in h5.hpp|parallel_io.hpp) continue ;; esac
-  ${CXX:-c++} -std=c++20 -fsyntax-only -I"$tmp/prefix/include" -x c++ "$h" \
-    || { echo "FAIL: $h does not compile without MPI, HDF5 and Eigen headers"; exit 1; }
-done
+  echo "#include \"$h\""
+done >"$tmp/all_headers.cpp"
+${CXX:-c++} -std=c++20 -fsyntax-only -I"$tmp/prefix/include" "$tmp/all_headers.cpp" \
+  || { echo "FAIL: the installed headers (but h5.hpp, parallel_io.hpp) need more than Boost, nlohmann_json and the standard library"; exit 1; }
 printf '# x y z\n100 200 1.5\n110 200 2.5\n120 210 3.5\n' >"$tmp/points.xyz"
 env -u CMDHUB_PLUGIN_PATH "$tmp/prefix/bin/cmdconvert" --plugin-path "$tmp/plugin" --list-plugins | grep -E '^reader +xyz '
 env -u CMDHUB_PLUGIN_PATH "$tmp/prefix/bin/cmdconvert" --plugin-path "$tmp/plugin" \

@@ -9,23 +9,16 @@
 
 #include "cmdhub/error.hpp"
 #include "cmdhub/parallel_io.hpp"
+#include "mpi_world.hpp"
 
 namespace fs = std::filesystem;
 using namespace cmd;
 
-namespace {
+using test::world_f;
+using test::world_rank;
+using test::world_size;
 
-int world_rank() {
-    int r = 0;
-    MPI_Comm_rank(MPI_COMM_WORLD, &r);
-    return r;
-}
-int world_size() {
-    int s = 1;
-    MPI_Comm_size(MPI_COMM_WORLD, &s);
-    return s;
-}
-int world_f() { return static_cast<int>(MPI_Comm_c2f(MPI_COMM_WORLD)); }
+namespace {
 
 // A folder every rank sees, made by rank 0.
 fs::path shared_dir(const std::string& name) {
