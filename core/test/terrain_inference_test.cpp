@@ -312,7 +312,14 @@ TEST(ContourElevationInference, IntervalFromLabelledContoursOrMapLevelOrError) {
     ShapeLayer bare;
     add_contour(bare, truth, {Node{0, 0}, Node{1, 0}}, 0, "main");
     ShapeLayer b1 = bare;
-    EXPECT_THROW(infer_contour_elevations(b1, nullptr, o), InputError);
+    try {
+        infer_contour_elevations(b1, nullptr, o);
+        ADD_FAILURE() << "no error without any dz";
+    } catch (const InputError& e) {
+        // The core names no plugin's option (issue 15): the reader adds its own.
+        EXPECT_NE(std::string(e.what()).find("give the contour interval"), std::string::npos) << e.what();
+        EXPECT_EQ(std::string(e.what()).find("--"), std::string::npos) << e.what();
+    }
     o.map_level_dz = 2.5;
     ShapeLayer b2 = bare;
     EXPECT_EQ(infer_contour_elevations(b2, nullptr, o).dz_source, "map level");
