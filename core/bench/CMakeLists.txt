@@ -6,3 +6,7 @@ target_link_libraries(terrain_bench PRIVATE cmdhub_core benchmark::benchmark ben
 # Prints the accuracy / timing table; terrain_vs_gmt.sh runs it beside GMT's surface.
 add_executable(terrain_figures terrain_figures.cpp)
 target_link_libraries(terrain_figures PRIVATE cmdhub_core)
+# Grids a CMD file's samples with the default gridder, per-level seconds and
+# iterations; terrain_real_vs_gmt.sh runs it on the real excerpt beside GMT.
+add_executable(terrain_real terrain_real.cpp)
+target_link_libraries(terrain_real PRIVATE cmdhub_core)

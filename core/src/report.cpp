@@ -34,29 +34,31 @@ std::size_t peak_memory_bytes() {
     return 0;
 }
 
-Progress::Progress(std::string what, double total)
-    : what_(std::move(what)), total_(total), tty_(isatty(STDERR_FILENO) != 0) {}
+Progress::Progress(std::string what, double total, double after_seconds)
+    : what_(std::move(what)), total_(total), tty_(isatty(STDERR_FILENO) != 0), after_(after_seconds) {}
 
-void Progress::update(double done) {
+void Progress::update(double done, const std::string& detail) {
     double t = clock_.seconds();
-    if (t < 2.0) return;                      // short work prints nothing
+    if (t < after_) return;                   // short work prints nothing
     if (t - last_ < (tty_ ? 0.2 : 5.0)) return;
     last_ = t;
     double frac = total_ > 0 ? done / total_ : 0;
     if (frac > 1) frac = 1;
     if (tty_) {
         int w = 30, k = static_cast<int>(frac * w);
-        std::fprintf(stderr, "\r%s [%.*s%*s] %3.0f%%", what_.c_str(), k, "##############################", w - k,
-                     "", 100 * frac);
+        // \033[K clears what a longer line left to the right.
+        std::fprintf(stderr, "\r%s [%.*s%*s] %3.0f%% %s\033[K", what_.c_str(), k, "##############################",
+                     w - k, "", 100 * frac, detail.c_str());
     } else {
-        std::fprintf(stderr, "%s: %.0f%% (%.0f s)\n", what_.c_str(), 100 * frac, t);
+        std::fprintf(stderr, "%s: %.0f%% (%.0f s)%s%s\n", what_.c_str(), 100 * frac, t, detail.empty() ? "" : ", ",
+                     detail.c_str());
     }
 }
 
 void Progress::finish() {
     if (finished_) return;
     finished_ = true;
-    if (tty_ && last_ > 0) std::fprintf(stderr, "\r%s done%40s\n", what_.c_str(), "");
+    if (tty_ && last_ > 0) std::fprintf(stderr, "\r%s done (%.1f s)\033[K\n", what_.c_str(), clock_.seconds());
 }
 
 Progress::~Progress() { finish(); }

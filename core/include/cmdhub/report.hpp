@@ -36,17 +36,19 @@ private:
 std::size_t peak_memory_bytes();
 
 // Progress on work longer than a few seconds: a bar on a terminal, plain
-// lines (at most every few seconds) otherwise.
+// lines (at most every few seconds) otherwise. Nothing is shown before
+// `after_seconds`; `detail` (e.g. "iteration 30, residual 1e-5") follows the bar.
 class Progress {
 public:
-    Progress(std::string what, double total);
-    void update(double done);
+    Progress(std::string what, double total, double after_seconds = 2.0);
+    void update(double done, const std::string& detail = "");
     void finish();
     ~Progress();
 private:
     std::string what_;
     double total_;
     bool tty_;
+    double after_;
     bool finished_ = false;
     Stopwatch clock_;
     double last_ = -1e9;

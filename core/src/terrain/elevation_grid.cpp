@@ -10,7 +10,6 @@
 
 #include <Eigen/Sparse>
 #include <Eigen/Dense>
-#include <Eigen/IterativeLinearSolvers>
 #include <Eigen/SparseCholesky>
 #include <boost/geometry.hpp>
 #include <boost/geometry/index/rtree.hpp>
@@ -274,71 +273,195 @@ System build_system(const Samples& s, const GridSpec& spec, const SplineEnergy& 
 }
 
 // Below this many nodes the sparse Cholesky factorisation is fast; above it we
-// go coarse to fine as GMT's surface does (Smith & Wessel 1990, sec. 4): solve
-// on a grid of twice the spacing, interpolate, and finish with conjugate
-// gradients, which then only has the short wavelengths left to remove.
+// go coarse to fine (solve_ladder).
 constexpr std::size_t kDirectLimit = 12000;
 
-Eigen::VectorXd solve_level(const Samples& s, const GridSpec& spec, const SplineEnergy& e, const char* who) {
-    const bool debug = std::getenv("CMDHUB_TERRAIN_DEBUG") != nullptr;
-    Stopwatch clock;
-    System sys = build_system(s, spec, e);
-    if (debug) std::fprintf(stderr, "level %zux%zu: system %.3f s\n", spec.nx, spec.ny, clock.seconds());
-    if (sys.used < 3) throw InputError(std::string("grid: ") + who + ": fewer than 3 samples lie on the grid");
-    const std::size_t nx = spec.nx, ny = spec.ny;
-    if (nx * ny <= kDirectLimit || nx < 12 || ny < 12) {
-        Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver;
-        solver.compute(sys.A);
-        if (solver.info() != Eigen::Success)
-            throw InputError(std::string("grid: ") + who + ": the system is singular (samples on one line?)");
-        Eigen::VectorXd z = solver.solve(sys.rhs);
-        if (solver.info() != Eigen::Success || !z.allFinite())
-            throw InputError(std::string("grid: ") + who + ": the solver failed (samples on one line?)");
-        return z;
-    }
-    GridSpec coarse = spec;
-    coarse.dx = 2 * spec.dx;
-    coarse.dy = 2 * spec.dy;
-    coarse.nx = (nx + 1) / 2;
-    coarse.ny = (ny + 1) / 2;
-    SplineEnergy ec = e;
-    ec.level_scale = 2 * e.level_scale;
-    const Eigen::VectorXd zc = solve_level(s, coarse, ec, who);
-    Eigen::VectorXd guess(static_cast<Eigen::Index>(nx * ny));
-    for (std::size_t j = 0; j < ny; ++j)
-        for (std::size_t i = 0; i < nx; ++i) {
-            const double fx = (spec.xc(i) - coarse.x0) / coarse.dx - 0.5, fy = (spec.yc(j) - coarse.y0) / coarse.dy - 0.5;
+using SpMat = Eigen::SparseMatrix<double>;
+
+bool direct_level(std::size_t nx, std::size_t ny) { return nx * ny <= kDirectLimit || nx < 12 || ny < 12; }
+
+GridSpec coarser(const GridSpec& spec) {
+    GridSpec c = spec;
+    c.dx = 2 * spec.dx;
+    c.dy = 2 * spec.dy;
+    c.nx = (spec.nx + 1) / 2;
+    c.ny = (spec.ny + 1) / 2;
+    return c;
+}
+
+// Bilinear interpolation from the cell centres of `coarse` (twice the
+// spacing, same corner) to those of `fine`, linear beyond the outer centres:
+// the prolongation P (fine x coarse).
+SpMat prolongation(const GridSpec& fine, const GridSpec& coarse) {
+    std::vector<Eigen::Triplet<double>> t;
+    t.reserve(fine.size() * 4);
+    for (std::size_t j = 0; j < fine.ny; ++j)
+        for (std::size_t i = 0; i < fine.nx; ++i) {
+            const double fx = (fine.xc(i) - coarse.x0) / coarse.dx - 0.5, fy = (fine.yc(j) - coarse.y0) / coarse.dy - 0.5;
             const auto i0 = static_cast<std::size_t>(std::clamp(std::floor(fx), 0.0, double(coarse.nx - 2)));
             const auto j0 = static_cast<std::size_t>(std::clamp(std::floor(fy), 0.0, double(coarse.ny - 2)));
             const double tx = fx - double(i0), ty = fy - double(j0);
-            auto c = [&](std::size_t a, std::size_t b) { return zc[static_cast<Eigen::Index>(b * coarse.nx + a)]; };
-            guess[static_cast<Eigen::Index>(j * nx + i)] =
-                (1 - tx) * (1 - ty) * c(i0, j0) + tx * (1 - ty) * c(i0 + 1, j0) + (1 - tx) * ty * c(i0, j0 + 1) +
-                tx * ty * c(i0 + 1, j0 + 1);
+            const auto r = static_cast<int>(j * fine.nx + i);
+            auto c = [&](std::size_t a, std::size_t b) { return static_cast<int>(b * coarse.nx + a); };
+            t.emplace_back(r, c(i0, j0), (1 - tx) * (1 - ty));
+            t.emplace_back(r, c(i0 + 1, j0), tx * (1 - ty));
+            t.emplace_back(r, c(i0, j0 + 1), (1 - tx) * ty);
+            t.emplace_back(r, c(i0 + 1, j0 + 1), tx * ty);
         }
-    Eigen::ConjugateGradient<Eigen::SparseMatrix<double>, Eigen::Lower | Eigen::Upper,
-                             Eigen::IncompleteCholesky<double, Eigen::Lower, Eigen::NaturalOrdering<int>>> cg;
-    // Relative residual 1e-7: where samples are dense the grid is then within
-    // 1 mm of the 1e-8 solution (0.004 m RMS against the truth either way on
-    // the benchmark sheet); in large voids (unlabelled contours) it stops
-    // ~0.3 m short of the exact minimiser, no further from the truth, at a
-    // sixth of the time (766 against ~100 iterations). GMT's surface also
-    // stops at a convergence limit.
-    cg.setTolerance(1e-7);
-    cg.setMaxIterations(4000);
-    cg.compute(sys.A);
-    if (debug) std::fprintf(stderr, "level %zux%zu: preconditioner at %.3f s\n", nx, ny, clock.seconds());
-    if (cg.info() != Eigen::Success)
-        throw InputError(std::string("grid: ") + who + ": could not precondition the system");
-    Eigen::VectorXd z = cg.solveWithGuess(sys.rhs, guess);
-    if (debug)
-        std::fprintf(stderr, "level %zux%zu: %ld CG iterations (error %g), done at %.3f s\n", nx, ny,
-                     long(cg.iterations()), cg.error(), clock.seconds());
-    if (!z.allFinite()) throw InputError(std::string("grid: ") + who + ": the solver failed");
+    SpMat P(static_cast<Eigen::Index>(fine.size()), static_cast<Eigen::Index>(coarse.size()));
+    P.setFromTriplets(t.begin(), t.end());
+    return P;
+}
+
+// One symmetric Gauss-Seidel sweep (forward, then backward) on A x = b; A is
+// symmetric and stored in full, so column r holds row r.
+void symmetric_gauss_seidel(const SpMat& A, const Eigen::VectorXd& b, Eigen::VectorXd& x) {
+    const Eigen::Index n = A.outerSize();
+    auto relax = [&](Eigen::Index r) {
+        double s = b[r], d = 0;
+        for (SpMat::InnerIterator it(A, r); it; ++it) {
+            if (it.row() == r) d = it.value();
+            else s -= it.value() * x[it.row()];
+        }
+        x[r] = s / d;
+    };
+    for (Eigen::Index r = 0; r < n; ++r) relax(r);
+    for (Eigen::Index r = n; r-- > 0;) relax(r);
+}
+
+// The coarse-to-fine ladder: level 0 is the grid asked for, each next one has
+// twice the spacing, down to a level the sparse Cholesky factorisation solves
+// at once. Every level discretises the same continuous energy (its weights
+// scaled by level_scale), so each is both the initial guess of the next finer
+// one (Smith & Wessel 1990, sec. 4, as GMT's surface) and its coarse-grid
+// correction in the multigrid preconditioner below.
+struct Ladder {
+    std::vector<GridSpec> spec;
+    std::vector<System> sys;
+    std::vector<SpMat> P;  // P[l]: from level l + 1 to level l
+    std::vector<double> system_seconds;
+    Eigen::SimplicialLDLT<SpMat> coarsest;
+};
+
+// Geometric multigrid V-cycle from level l, used as the preconditioner of CG
+// on level l: symmetric Gauss-Seidel before and after the coarse-grid
+// correction, the coarsest level solved exactly. The same symmetric smoother
+// on both sides keeps the preconditioner symmetric positive definite, as CG
+// needs (Tatebe 1993, "The multigrid preconditioned conjugate gradient
+// method"). Where the samples cover only part of the grid, CG with a
+// one-level preconditioner needs thousands of iterations to carry the
+// long-wavelength part of the solution into the empty cells; the coarse
+// levels carry it in a few.
+Eigen::VectorXd vcycle(const Ladder& L, std::size_t l, const Eigen::VectorXd& r) {
+    if (l + 1 == L.sys.size()) return L.coarsest.solve(r);
+    const SpMat& A = L.sys[l].A;
+    Eigen::VectorXd x = Eigen::VectorXd::Zero(r.size());
+    symmetric_gauss_seidel(A, r, x);
+    const Eigen::VectorXd rc = L.P[l].transpose() * (r - A * x);
+    x += L.P[l] * vcycle(L, l + 1, rc);
+    symmetric_gauss_seidel(A, r, x);
+    return x;
+}
+
+struct LevelReport {
+    GridSolveStats* stats = nullptr;
+    Progress* progress = nullptr;
+};
+
+Eigen::VectorXd solve_ladder(const Samples& s, const GridSpec& spec, const SplineEnergy& e, const char* who,
+                             const LevelReport& rep) {
+    const bool debug = std::getenv("CMDHUB_TERRAIN_DEBUG") != nullptr;
+    auto fail = [&](const char* what) { return InputError(std::string("grid: ") + who + ": " + what); };
+    Ladder L;
+    L.spec.push_back(spec);
+    SplineEnergy el = e;
+    for (;;) {
+        Stopwatch clock;
+        L.sys.push_back(build_system(s, L.spec.back(), el));
+        L.system_seconds.push_back(clock.seconds());
+        if (L.sys.size() == 1 && L.sys[0].used < 3) throw fail("fewer than 3 samples lie on the grid");
+        const GridSpec g = L.spec.back();  // a copy: push_back below may move the vector
+        if (direct_level(g.nx, g.ny)) break;
+        L.spec.push_back(coarser(g));
+        L.P.push_back(prolongation(g, L.spec.back()));
+        el.level_scale *= 2;
+    }
+    Stopwatch clock;
+    L.coarsest.compute(L.sys.back().A);
+    if (L.coarsest.info() != Eigen::Success) throw fail("the system is singular (samples on one line?)");
+    Eigen::VectorXd z = L.coarsest.solve(L.sys.back().rhs);
+    if (L.coarsest.info() != Eigen::Success || !z.allFinite()) throw fail("the solver failed (samples on one line?)");
+    GridSolveStats::Level st0;
+    st0.nx = L.spec.back().nx;
+    st0.ny = L.spec.back().ny;
+    st0.solver = "cholesky";
+    st0.system_seconds = L.system_seconds.back();
+    st0.seconds = clock.seconds();
+    if (rep.stats) rep.stats->levels.push_back(st0);
+    // Relative residual 1e-7. With the multigrid preconditioner this is the
+    // minimiser itself: the grids of the generated sheets and of the real
+    // excerpt do not change by 1 mm down to 1e-11. (With incomplete Cholesky
+    // alone, 1e-7 stopped short of it in the cells far from any sample.)
+    const double tol = 1e-7;
+    const std::size_t max_iterations = 1000;
+    for (std::size_t l = L.sys.size() - 1; l-- > 0;) {
+        Stopwatch lc;
+        const GridSpec& g = L.spec[l];
+        const SpMat& A = L.sys[l].A;
+        const Eigen::VectorXd& b = L.sys[l].rhs;
+        z = L.P[l] * z;  // the coarser level's solution, interpolated: the initial guess
+        // Preconditioned conjugate gradients (Saad 2003, alg. 9.1), written
+        // out so that each iteration can report progress.
+        const double bnorm = b.norm();
+        Eigen::VectorXd r = b - A * z;
+        double rnorm = r.norm();
+        std::size_t it = 0;
+        if (bnorm == 0) {
+            z.setZero();
+            rnorm = 0;
+        } else if (rnorm > tol * bnorm) {
+            Eigen::VectorXd q = vcycle(L, l, r), p = q, Ap;
+            double rq = r.dot(q);
+            while (it < max_iterations) {
+                Ap = A * p;
+                const double alpha = rq / p.dot(Ap);
+                z += alpha * p;
+                r -= alpha * Ap;
+                ++it;
+                rnorm = r.norm();
+                if (rep.progress) {
+                    // The fraction of the way, in decades, from 1 to the tolerance.
+                    char d[96];
+                    std::snprintf(d, sizeof d, "level %zu x %zu, iteration %zu, residual %.1e", g.nx, g.ny, it,
+                                  rnorm / bnorm);
+                    rep.progress->update(std::log(rnorm / bnorm) / std::log(tol), d);
+                }
+                if (rnorm <= tol * bnorm) break;
+                q = vcycle(L, l, r);
+                const double rq_new = r.dot(q);
+                p = q + (rq_new / rq) * p;
+                rq = rq_new;
+            }
+        }
+        if (!z.allFinite()) throw fail("the solver failed");
+        GridSolveStats::Level st;
+        st.nx = g.nx;
+        st.ny = g.ny;
+        st.solver = "cg+multigrid(" + std::to_string(L.sys.size() - l) + " levels)";
+        st.iterations = it;
+        st.residual = bnorm > 0 ? rnorm / bnorm : 0;
+        st.system_seconds = L.system_seconds[l];
+        st.seconds = lc.seconds();
+        if (debug)
+            std::fprintf(stderr, "level %zux%zu: system %.3f s, %s, %zu iterations (residual %g), %.3f s\n", g.nx,
+                         g.ny, st.system_seconds, st.solver.c_str(), st.iterations, st.residual, st.seconds);
+        if (rep.stats) rep.stats->levels.push_back(st);
+    }
     return z;
 }
 
-GridLayer solve_spline(const Samples& s, const GridSpec& spec, const SplineEnergy& e, const char* who) {
+GridLayer solve_spline(const Samples& s, const GridSpec& spec, const SplineEnergy& e, const char* who,
+                       GridSolveStats* stats) {
     if (s.size() < 3)
         throw InputError(std::string("grid: ") + who + " needs at least 3 samples with z (got " +
                          std::to_string(s.size()) + ")");
@@ -361,7 +484,10 @@ GridLayer solve_spline(const Samples& s, const GridSpec& spec, const SplineEnerg
     Samples residual = s;
     for (std::size_t k = 0; k < s.size(); ++k)
         residual.z[k] -= plane[0] + plane[1] * (s.x[k] - xm) + plane[2] * (s.y[k] - ym);
-    const Eigen::VectorXd z = solve_level(residual, spec, e, who);
+    Progress progress("elevation grid", 1.0, 1.0);
+    LevelReport rep{stats, &progress};
+    const Eigen::VectorXd z = solve_ladder(residual, spec, e, who, rep);
+    progress.finish();
     GridLayer g("elevation", spec);
     for (std::size_t j = 0; j < spec.ny; ++j)
         for (std::size_t i = 0; i < spec.nx; ++i) {
@@ -374,10 +500,10 @@ GridLayer solve_spline(const Samples& s, const GridSpec& spec, const SplineEnerg
 
 }  // namespace
 
-GridLayer MinimumCurvatureGridder::grid(const Samples& s, const GridSpec& spec) const {
+GridLayer MinimumCurvatureGridder::grid(const Samples& s, const GridSpec& spec, GridSolveStats* stats) const {
     SplineEnergy e;
     e.sample_weight = w_;
-    return solve_spline(s, spec, e, "mincurv");
+    return solve_spline(s, spec, e, "mincurv", stats);
 }
 
 TensionSplineGridder::TensionSplineGridder(double tension, bool edges_only, double sample_weight)
@@ -385,7 +511,7 @@ TensionSplineGridder::TensionSplineGridder(double tension, bool edges_only, doub
     if (!(t_ >= 0 && t_ <= 1)) throw OptionError("grid: tension must be in [0, 1] (got " + std::to_string(t_) + ")");
 }
 
-GridLayer TensionSplineGridder::grid(const Samples& s, const GridSpec& spec) const {
+GridLayer TensionSplineGridder::grid(const Samples& s, const GridSpec& spec, GridSolveStats* stats) const {
     SplineEnergy e;
     e.sample_weight = w_;
     if (edges_only_) {
@@ -396,15 +522,15 @@ GridLayer TensionSplineGridder::grid(const Samples& s, const GridSpec& spec) con
         e.gradient = t_;
         if (t_ >= 1) e.curvature = 0;
     }
-    return solve_spline(s, spec, e, "tension");
+    return solve_spline(s, spec, e, "tension", stats);
 }
 
-GridLayer grid_elevation(const Samples& s, const GridSpec& spec, const GridOptions& o) {
+GridLayer grid_elevation(const Samples& s, const GridSpec& spec, const GridOptions& o, GridSolveStats* stats) {
     switch (o.method) {
         case GridMethod::Nearest: return NearestNeighbourGridder().grid(s, spec);
-        case GridMethod::MinimumCurvature: return MinimumCurvatureGridder(o.sample_weight).grid(s, spec);
+        case GridMethod::MinimumCurvature: return MinimumCurvatureGridder(o.sample_weight).grid(s, spec, stats);
         case GridMethod::Tension:
-            return TensionSplineGridder(o.tension, o.tension_edges_only, o.sample_weight).grid(s, spec);
+            return TensionSplineGridder(o.tension, o.tension_edges_only, o.sample_weight).grid(s, spec, stats);
     }
     throw OptionError("grid: unknown method");
 }
@@ -466,6 +592,15 @@ GridError grid_error(const GridLayer& g, const std::function<double(double, doub
     e.rms_all = e.cells_all ? std::sqrt(sa / double(e.cells_all)) : 0;
     e.rms_hull = e.cells_hull ? std::sqrt(sh / double(e.cells_hull)) : 0;
     return e;
+}
+
+nlohmann::json GridSolveStats::to_json() const {
+    nlohmann::json a = nlohmann::json::array();
+    for (const auto& l : levels)
+        a.push_back({{"nx", l.nx}, {"ny", l.ny}, {"solver", l.solver}, {"iterations", l.iterations},
+                     {"residual", l.residual}, {"system_seconds", l.system_seconds},
+                     {"seconds", l.seconds}});
+    return a;
 }
 
 nlohmann::json GridError::to_json() const {

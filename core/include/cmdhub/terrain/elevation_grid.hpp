@@ -55,6 +55,20 @@ struct GridOptions {
     double sample_weight = 10.0;
 };
 
+// What the spline solve did, per level of the coarse-to-fine ladder (coarsest
+// first): for the benchmark, the report and the progress line.
+struct GridSolveStats {
+    struct Level {
+        std::size_t nx = 0, ny = 0;
+        std::string solver;       // "cholesky" or the preconditioned CG used
+        std::size_t iterations = 0;
+        double residual = 0;      // final |b - A z| / |b|
+        double system_seconds = 0, seconds = 0;  // building the normal equations; solving them
+    };
+    std::vector<Level> levels;
+    nlohmann::json to_json() const;
+};
+
 class NearestNeighbourGridder {
 public:
     GridLayer grid(const Samples& s, const GridSpec& spec) const;
@@ -68,7 +82,7 @@ public:
 class MinimumCurvatureGridder {
 public:
     explicit MinimumCurvatureGridder(double sample_weight = 10.0) : w_(sample_weight) {}
-    GridLayer grid(const Samples& s, const GridSpec& spec) const;
+    GridLayer grid(const Samples& s, const GridSpec& spec, GridSolveStats* stats = nullptr) const;
 private:
     double w_;
 };
@@ -81,7 +95,7 @@ private:
 class TensionSplineGridder {
 public:
     TensionSplineGridder(double tension, bool edges_only = false, double sample_weight = 10.0);
-    GridLayer grid(const Samples& s, const GridSpec& spec) const;
+    GridLayer grid(const Samples& s, const GridSpec& spec, GridSolveStats* stats = nullptr) const;
 private:
     double t_;
     bool edges_only_;
@@ -91,7 +105,10 @@ private:
 // Dispatch on options.method. The layer is named "elevation", units m.
 // Throws InputError when there are no samples (or fewer than 3 for the
 // spline methods, which need a plane's worth of data).
-GridLayer grid_elevation(const Samples& s, const GridSpec& spec, const GridOptions& options);
+// A solve of more than a second shows a progress line on stderr (level,
+// iterations, residual). `stats`, when given, receives the per-level figures.
+GridLayer grid_elevation(const Samples& s, const GridSpec& spec, const GridOptions& options,
+                         GridSolveStats* stats = nullptr);
 
 // Error of a grid against a known terrain, at cell centres: over the whole
 // grid, and inside the convex hull of the samples.
