@@ -206,6 +206,26 @@ TerrainResult apply_terrain(Dataset& ds, const std::vector<File>& files, const M
     const GridSpec spec = terrain::grid_spec_for(ext, o.grid_spacing);
     Stopwatch tg;
     auto samples = terrain::collect_elevation_samples(contours, points, o.grid_spacing);
+    // Issue 18 item 7: the coastline. Land marks for its sea side: the
+    // samples so far and the building vertices.
+    const ShapeLayer* coast = nullptr;
+    for (const char* name : {"code_5106", "code_5106_polyline"})
+        if (ds.shapes.count(name) && !ds.shapes.at(name).features.empty()) {
+            coast = &ds.shapes.at(name);
+            break;
+        }
+    if (!o.coastline) coast = nullptr;
+    terrain::Samples land = samples;
+    std::size_t coast_samples = 0;
+    if (coast) {
+        if (ds.shapes.count("buildings"))
+            for (const auto& f : ds.shapes.at("buildings").features)
+                for (const auto& part : f.parts)
+                    for (const auto& nd : part) land.push(nd.x, nd.y, 0);
+        const auto cs = terrain::coastline_samples(*coast, o.grid_spacing, o.still_water_level);
+        for (std::size_t k = 0; k < cs.size(); ++k) samples.push(cs.x[k], cs.y[k], cs.z[k]);
+        coast_samples = cs.size();
+    }
     terrain::GridOptions go;
     go.method = terrain::grid_method_from_string(o.grid_method);
     go.tension = o.tension;
@@ -228,7 +248,37 @@ TerrainResult apply_terrain(Dataset& ds, const std::vector<File>& files, const M
                             " sample(s) with z (labelled contours and points); " + o.grid_method + " needs " +
                             std::to_string(need));
     } else {
-        ds.grids["elevation"] = terrain::grid_elevation(samples, spec, go);
+        terrain::GridSolveStats stats;
+        GridLayer elevation = terrain::grid_elevation(samples, spec, go, &stats);
+        // The sea side of the coastline: the still-water level, marked sea
+        // (elevation_source 3), never an extrapolated sea floor.
+        std::vector<unsigned char> sea;
+        std::size_t sea_cells = 0;
+        if (coast) {
+            std::size_t regions_sea = 0, regions = 0;
+            sea = terrain::sea_mask(*coast, land, spec, &regions_sea, &regions);
+            for (std::size_t c = 0; c < sea.size(); ++c)
+                if (sea[c]) {
+                    elevation.values[c] = float(o.still_water_level);
+                    ++sea_cells;
+                }
+            res.grid["coastline"] = {{"layer", coast->name},
+                                     {"elements", coast->features.size()},
+                                     {"samples", coast_samples},
+                                     {"still_water_level", o.still_water_level},
+                                     {"regions", regions},
+                                     {"sea_regions", regions_sea},
+                                     {"sea_cells", sea_cells}};
+        }
+        GridLayer source =
+            terrain::elevation_source_grid(samples, spec, coast ? &sea : nullptr, o.extrapolation_distance);
+        const auto counts = terrain::count_sources(source);
+        res.grid["sources"] = {{"from_data", counts.from_data},
+                               {"extrapolated", counts.extrapolated},
+                               {"sea", counts.sea},
+                               {"extrapolation_distance", o.extrapolation_distance}};
+        res.grid["levels"] = stats.to_json();
+        ds.grids["elevation"] = std::move(elevation);
         const double secs = tg.seconds();
         res.grid["made"] = true;
         res.grid["seconds"] = secs;
@@ -239,13 +289,44 @@ TerrainResult apply_terrain(Dataset& ds, const std::vector<File>& files, const M
             l << " T " << o.tension << (o.tension_edges_only ? " (edges only)" : "");
         l << ", " << samples.size() << " samples, " << fmt("%.3f", secs) << " s";
         if (have_truth_files) {
-            const auto e = terrain::grid_error(ds.grids["elevation"], dmgen_terrain(o.truths[0]), samples);
+            const auto truth_fn = dmgen_terrain(o.truths[0]);
+            const auto e = terrain::grid_error(ds.grids["elevation"], truth_fn, samples);
             res.grid["error"] = e.to_json();
             l << "; error vs the analytic terrain: RMS " << fmt("%.3f", e.rms_hull) << " m, max "
               << fmt("%.3f", e.max_hull) << " m inside the samples' hull; RMS " << fmt("%.3f", e.rms_all)
               << " m, max " << fmt("%.3f", e.max_all) << " m over the grid";
+            // Where the ground is above and below the truth's still-water level.
+            double max_land = 0, max_sea = 0;
+            std::size_t land_cells = 0, sea_truth = 0, sea_marked = 0, land_marked_sea = 0;
+            const auto& g = ds.grids["elevation"];
+            for (std::size_t j = 0; j < spec.ny; ++j)
+                for (std::size_t i = 0; i < spec.nx; ++i) {
+                    const double t = truth_fn(spec.xc(i), spec.yc(j)), d = std::abs(g.at(i, j) - t);
+                    const bool marked = !sea.empty() && sea[j * spec.nx + i];
+                    if (t < o.still_water_level) {
+                        ++sea_truth;
+                        max_sea = std::max(max_sea, d);
+                        sea_marked += marked;
+                    } else {
+                        ++land_cells;
+                        max_land = std::max(max_land, d);
+                        land_marked_sea += marked;
+                    }
+                }
+            res.grid["error"]["land"] = {{"cells", land_cells}, {"max", max_land}, {"marked_sea", land_marked_sea}};
+            res.grid["error"]["sea"] = {{"cells", sea_truth}, {"max", max_sea}, {"marked_sea", sea_marked}};
         }
         res.lines.push_back(l.str());
+        std::ostringstream ls;
+        ls << "dmd: elevation source: " << counts.from_data << " cells from data, " << counts.extrapolated
+           << " extrapolated (no sample within " << o.extrapolation_distance << " m on both sides)";
+        if (coast)
+            ls << ", " << counts.sea << " sea at the still-water level " << o.still_water_level
+               << " m (coastline " << coast->name << ", " << coast->features.size() << " elements; no depth)";
+        else if (o.coastline)
+            ls << "; no coastline (code 5106) on the sheets";
+        res.lines.push_back(ls.str());
+        ds.grids["elevation_source"] = std::move(source);
     }
 
     // Building grids: zero where there are no buildings, so that every

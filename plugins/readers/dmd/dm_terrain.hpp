@@ -12,6 +12,7 @@
 
 #include "cmdhub/dataset.hpp"
 #include "cmdhub/terrain/building_grid.hpp"
+#include "cmdhub/terrain/coast.hpp"
 #include "cmdhub/terrain/contour_inference.hpp"
 #include "cmdhub/terrain/elevation_grid.hpp"
 #include "dm_dataset.hpp"
@@ -27,6 +28,11 @@ struct TerrainOptions {
     double tension = 0.35;
     bool tension_edges_only = true;
     std::optional<terrain::Extent> extent;  // default: the sheets'
+    // Issue 18 item 7: the coastline (code 5106) as samples at the still-water
+    // level, the cells on its sea side at that level and marked sea.
+    bool coastline = true;
+    double still_water_level = 0;           // m (T.P.)
+    double extrapolation_distance = 200;    // m: elevation_source 2 beyond it (coast.hpp)
     terrain::BuildingHeightOptions buildings;
     std::vector<nlohmann::json> truths;     // dmgen ground-truth files, parsed
     std::vector<std::string> truth_paths;

@@ -59,6 +59,16 @@ public:
                                     "default: as accurate as mincurv inside, no overshoot at edges without data); "
                                     "false: tension everywhere",
               tension_edges_only_, true);
+        o.add("coastline", "use the coastline (code 5106) as samples at the still-water level and mark the cells "
+                           "on its sea side (the side without land samples that reaches the grid edge) as sea: "
+                           "elevation = still-water level, elevation_source 3 (no depth without a bathymetry source)",
+              coastline_, true);
+        o.add("still-water-level", "elevation of the coastline and of the sea cells, m (T.P.)", still_water_level_,
+              0.0);
+        o.add("extrapolation-distance", "elevation_source 2 (extrapolated) for a cell with no sample within 2 cells "
+                                        "and none on both sides within this distance (m) along any of the 4 "
+                                        "directions E-W, N-S, NE-SW, NW-SE",
+              extrapolation_distance_, 200.0);
         o.add("extent", "grid extent xmin,ymin,xmax,ymax (m, x east, y north); default: the sheets' extent",
               extent_, "");
         o.add("floor-height", "m per floor: height of a building with floors; the default type heights are "
@@ -134,7 +144,9 @@ private:
                 << "; zone=" << zone_ << "; join-tolerance=" << join_tolerance_ << "; arc-step=" << arc_step_
                 << "; outside-tolerance=" << outside_tolerance_ << "; inference=" << inference_ << "; dz=" << dz_
                 << "; grid-method=" << grid_method_ << "; grid-spacing=" << grid_spacing_ << "; tension=" << tension_
-                << "; tension-edges-only=" << (tension_edges_only_ ? "true" : "false") << "; extent=" << extent_
+                << "; tension-edges-only=" << (tension_edges_only_ ? "true" : "false") << "; coastline="
+                << (coastline_ ? "true" : "false") << "; still-water-level=" << still_water_level_
+                << "; extrapolation-distance=" << extrapolation_distance_ << "; extent=" << extent_
                 << "; floor-height=" << floor_height_ << "; type-heights=" << type_heights_ << "; sheds=" << sheds_;
         std::string sheet_ids;
         nlohmann::json jfiles = nlohmann::json::array();
@@ -265,6 +277,13 @@ private:
             throw cmd::OptionError("dmd: option tension: must be in [0, 1]");
         t.tension = tension_;
         t.tension_edges_only = tension_edges_only_;
+        if (!std::isfinite(still_water_level_))
+            throw cmd::OptionError("dmd: option still-water-level: must be a number of metres");
+        if (!(extrapolation_distance_ >= 0) || !std::isfinite(extrapolation_distance_))
+            throw cmd::OptionError("dmd: option extrapolation-distance: must be >= 0 m");
+        t.coastline = coastline_;
+        t.still_water_level = still_water_level_;
+        t.extrapolation_distance = extrapolation_distance_;
         if (!extent_.empty()) {
             const auto v = cmd::parse_real_list(extent_, "dmd: option extent");
             if (v.size() != 4)
@@ -329,6 +348,8 @@ private:
     std::string inference_, grid_method_, grid_spacing_, extent_, type_heights_, sheds_;
     double dz_ = 0, tension_ = 0.35, floor_height_ = 3.0;
     bool tension_edges_only_ = true;
+    bool coastline_ = true;
+    double still_water_level_ = 0, extrapolation_distance_ = 200;
     std::vector<std::string> truth_;
 };
 

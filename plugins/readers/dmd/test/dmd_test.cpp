@@ -1160,6 +1160,74 @@ TEST(DmdTerrain, RasterAndGeojsonEndToEnd) {
     EXPECT_NE(s.out.find("z: Real"), std::string::npos) << s.out;
 }
 
+// Issue 18 item 7, no invented sea floor: a generated sheet whose ground dips
+// below the sea (a bay, coastline code 5106 drawn by dmgen at z = 0), gridded
+// without and with the coastline. Without it the spline carries the land into
+// the bay and stands some sea cells above the water; with it the coastline is
+// a row of samples at the still-water level, every cell beyond it is sea at
+// that level and marked 3 in elevation_source, and the land is no less
+// accurate. Truth: dmgen's analytic terrain (its sea floor is not in the data).
+TEST(DmdTerrain, CoastlineGivesStillWaterSeaNotExtrapolatedGround) {
+    ASSERT_TRUE(!cmdconvert().empty() && fs::exists(cmdconvert())) << "cmdconvert not built: " << cmdconvert();
+    const fs::path p = scratch() / "bay.dm";
+    const auto truth = dmgen("--sheet 09LD013 --size 800 1000 --seed 5 --z0 3 --slope-east 0.015 --slope-north 0 "
+                             "--hill 650 450 35 130 --hill 120 380 -14 160 --spot-heights 8",
+                             p);
+    ASSERT_GT(truth["coastline_elements"].get<int>(), 0);
+    struct Figures {
+        double max_land = 0, max_sea = 0;
+        std::size_t land_off_1m = 0, sea_above_water = 0, deep_sea_unmarked = 0, land_marked_sea = 0,
+                    sea_not_at_level = 0, sea_cells = 0;
+    };
+    auto run = [&](const std::string& coastline) {
+        const fs::path out = scratch() / ("bay_" + coastline);
+        auto r = sh(cmdconvert() + " --from dmd --to raster --input " + p.string() + " --output " + out.string() +
+                    " --dmd.coastline " + coastline);
+        EXPECT_EQ(r.code, 0) << r.err;
+        EXPECT_NE(r.out.find("dmd: elevation source: "), std::string::npos) << r.out;
+        const Asc e = read_asc(out / "elevation.asc"), src = read_asc(out / "elevation_source.asc");
+        EXPECT_EQ(src.v.size(), e.v.size());
+        Figures f;
+        for (std::size_t row = 0; row < e.nrows; ++row)
+            for (std::size_t col = 0; col < e.ncols; ++col) {
+                const double x = e.xll + (double(col) + 0.5) * e.cell, y = e.yll + (double(e.nrows - 1 - row) + 0.5) * e.cell;
+                const std::size_t k = row * e.ncols + col;
+                const double t = truth_z(truth, x, y), d = std::abs(e.v[k] - t);
+                const bool marked = src.v[k] == 3;
+                if (t < 0) {
+                    f.max_sea = std::max(f.max_sea, d);
+                    f.sea_above_water += e.v[k] > 0;
+                    f.deep_sea_unmarked += t < -1 && !marked;
+                } else {
+                    f.max_land = std::max(f.max_land, d);
+                    f.land_off_1m += d > 1;
+                }
+                f.land_marked_sea += t > 0.5 && marked;
+                f.sea_cells += marked;
+                f.sea_not_at_level += marked && e.v[k] != 0;
+            }
+        std::cout << "[ coast " << coastline << " ] land: max error " << f.max_land << " m, " << f.land_off_1m
+                  << " cells off by > 1 m; sea (truth below 0): max error " << f.max_sea << " m, "
+                  << f.sea_above_water << " cells above the water; " << f.sea_cells << " cells marked sea\n";
+        return f;
+    };
+    const Figures before = run("false"), after = run("true");
+    // Before: ground invented above the water in the bay, nothing marked sea.
+    EXPECT_GT(before.sea_above_water, 0u);
+    EXPECT_EQ(before.sea_cells, 0u);
+    // After: no sea cell above the water; every cell a metre or more below it
+    // marked sea, at the still-water level; no cell half a metre above it marked sea.
+    EXPECT_EQ(after.sea_above_water, 0u);
+    EXPECT_EQ(after.deep_sea_unmarked, 0u);
+    EXPECT_EQ(after.sea_not_at_level, 0u);
+    EXPECT_EQ(after.land_marked_sea, 0u);
+    EXPECT_GT(after.sea_cells, 0u);
+    // The land: the shore samples make it no worse, and within GMT's worst error of issue 4.
+    EXPECT_LE(after.max_land, before.max_land);
+    EXPECT_LE(after.land_off_1m, before.land_off_1m);
+    EXPECT_LT(after.max_land, 2.8);
+}
+
 // building_height at cell centres inside the true footprints is the truth's
 // height (dmgen floors x floor height); outside every footprint it is 0.
 TEST(DmdTerrain, BuildingGridMatchesTheTruthHeights) {
