@@ -241,10 +241,12 @@ TerrainResult apply_terrain(Dataset& ds, const std::vector<File>& files, const M
         res.grid["tension_edges_only"] = o.tension_edges_only;
     }
     const std::size_t need = go.method == terrain::GridMethod::Nearest ? 1 : 3;
-    if (samples.size() < need) {
+    // The coastline alone (all at one level) says nothing of the land: it does not count.
+    const std::size_t relief_samples = samples.size() - coast_samples;
+    if (relief_samples < need) {
         res.grid["made"] = false;
         res.grid["reason"] = "too few samples with z";
-        res.lines.push_back("dmd: warning: no elevation grid: " + std::to_string(samples.size()) +
+        res.lines.push_back("dmd: warning: no elevation grid: " + std::to_string(relief_samples) +
                             " sample(s) with z (labelled contours and points); " + o.grid_method + " needs " +
                             std::to_string(need));
     } else {
