@@ -179,12 +179,51 @@ struct System {
     std::size_t used = 0;  // samples on the grid
 };
 
-System build_system(const Samples& s, const GridSpec& spec, const SplineEnergy& e) {
+// Every term of the energy couples nodes at most 2 apart along an axis and 1
+// apart diagonally: 13 offsets (di, dj), in the order of increasing node index.
+constexpr int kStencil[13][2] = {{0, -2}, {-1, -1}, {0, -1}, {1, -1}, {-2, 0}, {-1, 0}, {0, 0},
+                                 {1, 0},  {2, 0},   {-1, 1}, {0, 1},  {1, 1},  {0, 2}};
+
+void build_system(const Samples& s, const GridSpec& spec, const SplineEnergy& e, System& sys) {
     const std::size_t nx = spec.nx, ny = spec.ny, n = nx * ny;
-    // Every term couples nodes at most 2 apart in i and j: accumulate the
-    // normal matrix in a 5 x 5 stencil per node, then write it out in
-    // compressed form directly (no triplet sort).
-    std::vector<double> st(n * 25, 0.0);
+    // The normal matrix is assembled in place in its compressed storage: its
+    // pattern (the 13-point stencil cut at the grid edges) is laid out first,
+    // then every term adds into the slots it touches. (A dense 5 x 5 stencil
+    // per node and a copy into the matrix cost more in page faults than the
+    // arithmetic on a 400 x 300 grid.)
+    // A node's room towards each edge, capped at 2 cells, decides which slots exist:
+    // class = 3 min(i, 2) + min(m - 1 - i, 2).
+    auto cls = [](std::size_t i, std::size_t m) { return int(3 * std::min<std::size_t>(i, 2) + std::min<std::size_t>(m - 1 - i, 2)); };
+    // pos[cx][cy][k]: the place of stencil slot k in a column of class (cx, cy), -1 off the grid.
+    int pos[9][9][13];
+    for (int cx = 0; cx < 9; ++cx)
+        for (int cy = 0; cy < 9; ++cy) {
+            int q = 0;
+            for (int k = 0; k < 13; ++k) {
+                const int di = kStencil[k][0], dj = kStencil[k][1];
+                const bool ok = -(cx / 3) <= di && di <= cx % 3 && -(cy / 3) <= dj && dj <= cy % 3;
+                pos[cx][cy][k] = ok ? q++ : -1;
+            }
+        }
+    int slot_of[5][5];
+    for (auto& r : slot_of)
+        for (int& v : r) v = -1;
+    for (int k = 0; k < 13; ++k) slot_of[kStencil[k][1] + 2][kStencil[k][0] + 2] = k;
+    auto& A = sys.A;
+    A.resize(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(n));
+    A.reserve(static_cast<Eigen::Index>(13 * n));
+    for (std::size_t a = 0; a < n; ++a) {
+        A.startVec(static_cast<Eigen::Index>(a));
+        const long i = long(a % nx), j = long(a / nx);
+        for (const auto& o : kStencil) {
+            const long ii = i + o[0], jj = j + o[1];
+            if (ii >= 0 && jj >= 0 && ii < long(nx) && jj < long(ny))
+                A.insertBack(static_cast<Eigen::Index>(jj * long(nx) + ii), static_cast<Eigen::Index>(a)) = 0.0;
+        }
+    }
+    A.finalize();
+    double* values = A.valuePtr();
+    const int* outer = A.outerIndexPtr();
     Eigen::VectorXd rhs = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(n));
     struct E {
         std::size_t i, j;
@@ -194,8 +233,9 @@ System build_system(const Samples& s, const GridSpec& spec, const SplineEnergy& 
     auto row = [&](std::initializer_list<E> r, double weight, double b = 0) {
         for (const E& p : r) {
             const std::size_t a = p.j * nx + p.i;
-            double* base = &st[a * 25];
-            for (const E& q : r) base[(q.j + 2 - p.j) * 5 + (q.i + 2 - p.i)] += weight * p.c * q.c;
+            const int(&place)[13] = pos[cls(p.i, nx)][cls(p.j, ny)];
+            double* base = values + outer[a];
+            for (const E& q : r) base[place[slot_of[q.j + 2 - p.j][q.i + 2 - p.i]]] += weight * p.c * q.c;
             if (b != 0) rhs[static_cast<Eigen::Index>(a)] += weight * p.c * b;
         }
     };
@@ -250,26 +290,8 @@ System build_system(const Samples& s, const GridSpec& spec, const SplineEnergy& 
             w2, s.z[k]);
         ++used;
     }
-    System sys;
     sys.used = used;
-    auto& A = sys.A;
-    A.resize(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(n));
-    std::size_t nnz = 0;
-    for (double v : st) nnz += v != 0;
-    A.reserve(static_cast<Eigen::Index>(nnz));
-    for (std::size_t a = 0; a < n; ++a) {  // column a: the couplings of node a (symmetric)
-        A.startVec(static_cast<Eigen::Index>(a));
-        const int ia = int(a % nx), ja = int(a / nx);
-        for (int k = 0; k < 25; ++k) {  // slots run in increasing node index
-            const double v = st[a * 25 + std::size_t(k)];
-            if (v == 0) continue;
-            const int c = (ja + k / 5 - 2) * int(nx) + ia + k % 5 - 2;
-            A.insertBack(c, static_cast<Eigen::Index>(a)) = v;
-        }
-    }
-    A.finalize();
     sys.rhs = std::move(rhs);
-    return sys;
 }
 
 // Below this many nodes the sparse Cholesky factorisation is fast; above it we
@@ -313,20 +335,25 @@ SpMat prolongation(const GridSpec& fine, const GridSpec& coarse) {
     return P;
 }
 
-// One symmetric Gauss-Seidel sweep (forward, then backward) on A x = b; A is
-// symmetric and stored in full, so column r holds row r.
-void symmetric_gauss_seidel(const SpMat& A, const Eigen::VectorXd& b, Eigen::VectorXd& x) {
+// One Gauss-Seidel sweep on A x = b, forward (rows in increasing order) or
+// backward; A is symmetric and stored in full, so column r holds row r, and
+// d holds its diagonal.
+void gauss_seidel(const SpMat& A, const Eigen::VectorXd& d, const Eigen::VectorXd& b, Eigen::VectorXd& x,
+                  bool forward) {
     const Eigen::Index n = A.outerSize();
+    const double* v = A.valuePtr();
+    const int* inner = A.innerIndexPtr();
+    const int* outer = A.outerIndexPtr();
+    double* xp = x.data();
     auto relax = [&](Eigen::Index r) {
-        double s = b[r], d = 0;
-        for (SpMat::InnerIterator it(A, r); it; ++it) {
-            if (it.row() == r) d = it.value();
-            else s -= it.value() * x[it.row()];
-        }
-        x[r] = s / d;
+        double s = 0;
+        for (int k = outer[r]; k < outer[r + 1]; ++k) s += v[k] * xp[inner[k]];
+        xp[r] += (b[r] - s) / d[r];  // s includes d x_r: the update is the row's residual over d
     };
-    for (Eigen::Index r = 0; r < n; ++r) relax(r);
-    for (Eigen::Index r = n; r-- > 0;) relax(r);
+    if (forward)
+        for (Eigen::Index r = 0; r < n; ++r) relax(r);
+    else
+        for (Eigen::Index r = n; r-- > 0;) relax(r);
 }
 
 // The coarse-to-fine ladder: level 0 is the grid asked for, each next one has
@@ -341,26 +368,40 @@ struct Ladder {
     std::vector<SpMat> P;  // P[l]: from level l + 1 to level l
     std::vector<double> system_seconds;
     Eigen::SimplicialLDLT<SpMat> coarsest;
+    // Per level, the V-cycle's right-hand side, correction and residual,
+    // allocated once (a fresh vector per cycle cost page faults).
+    mutable std::vector<Eigen::VectorXd> b, x, res;
+    std::vector<Eigen::VectorXd> diag;
 };
 
 // Geometric multigrid V-cycle from level l, used as the preconditioner of CG
-// on level l: symmetric Gauss-Seidel before and after the coarse-grid
-// correction, the coarsest level solved exactly. The same symmetric smoother
-// on both sides keeps the preconditioner symmetric positive definite, as CG
-// needs (Tatebe 1993, "The multigrid preconditioned conjugate gradient
-// method"). Where the samples cover only part of the grid, CG with a
-// one-level preconditioner needs thousands of iterations to carry the
-// long-wavelength part of the solution into the empty cells; the coarse
-// levels carry it in a few.
-Eigen::VectorXd vcycle(const Ladder& L, std::size_t l, const Eigen::VectorXd& r) {
-    if (l + 1 == L.sys.size()) return L.coarsest.solve(r);
+// on level l: kSweeps forward Gauss-Seidel sweeps before the coarse-grid
+// correction and as many backward ones after it, the coarsest level solved
+// exactly. The post-smoother being the adjoint of the pre-smoother keeps the
+// preconditioner symmetric positive definite, as CG needs (Tatebe 1993, "The
+// multigrid preconditioned conjugate gradient method"). Two sweeps each way
+// took the least time (on the real excerpt and the generated sheets, against
+// one forward and one backward, or one symmetric sweep each way). Where the
+// samples cover only part of the grid, CG with a one-level preconditioner
+// needs thousands of iterations to carry the long-wavelength part of the
+// solution into the empty cells; the coarse levels carry it in a few.
+constexpr int kSweeps = 2;
+
+void vcycle(const Ladder& L, std::size_t l, const Eigen::VectorXd& r, Eigen::VectorXd& x) {
+    if (l + 1 == L.sys.size()) {
+        x = L.coarsest.solve(r);
+        return;
+    }
     const SpMat& A = L.sys[l].A;
-    Eigen::VectorXd x = Eigen::VectorXd::Zero(r.size());
-    symmetric_gauss_seidel(A, r, x);
-    const Eigen::VectorXd rc = L.P[l].transpose() * (r - A * x);
-    x += L.P[l] * vcycle(L, l + 1, rc);
-    symmetric_gauss_seidel(A, r, x);
-    return x;
+    x.setZero();
+    for (int k = 0; k < kSweeps; ++k) gauss_seidel(A, L.diag[l], r, x, true);
+    auto& res = L.res[l];
+    res = r;
+    res.noalias() -= A * x;
+    L.b[l + 1].noalias() = L.P[l].transpose() * res;
+    vcycle(L, l + 1, L.b[l + 1], L.x[l + 1]);
+    x.noalias() += L.P[l] * L.x[l + 1];
+    for (int k = 0; k < kSweeps; ++k) gauss_seidel(A, L.diag[l], r, x, false);
 }
 
 struct LevelReport {
@@ -373,11 +414,17 @@ Eigen::VectorXd solve_ladder(const Samples& s, const GridSpec& spec, const Splin
     const bool debug = std::getenv("CMDHUB_TERRAIN_DEBUG") != nullptr;
     auto fail = [&](const char* what) { return InputError(std::string("grid: ") + who + ": " + what); };
     Ladder L;
+    std::size_t levels = 1;
+    for (GridSpec g = spec; !direct_level(g.nx, g.ny); g = coarser(g)) ++levels;
+    L.spec.reserve(levels);  // no System is moved (or copied) when the vectors grow
+    L.sys.reserve(levels);
+    L.P.reserve(levels);
     L.spec.push_back(spec);
     SplineEnergy el = e;
     for (;;) {
         Stopwatch clock;
-        L.sys.push_back(build_system(s, L.spec.back(), el));
+        L.sys.emplace_back();
+        build_system(s, L.spec.back(), el, L.sys.back());
         L.system_seconds.push_back(clock.seconds());
         if (L.sys.size() == 1 && L.sys[0].used < 3) throw fail("fewer than 3 samples lie on the grid");
         const GridSpec g = L.spec.back();  // a copy: push_back below may move the vector
@@ -385,6 +432,13 @@ Eigen::VectorXd solve_ladder(const Samples& s, const GridSpec& spec, const Splin
         L.spec.push_back(coarser(g));
         L.P.push_back(prolongation(g, L.spec.back()));
         el.level_scale *= 2;
+    }
+    for (const auto& sys : L.sys) L.diag.push_back(sys.A.diagonal());
+    for (const auto& g : L.spec) {
+        const auto n = static_cast<Eigen::Index>(g.size());
+        L.b.emplace_back(n);
+        L.x.emplace_back(n);
+        L.res.emplace_back(n);
     }
     Stopwatch clock;
     L.coarsest.compute(L.sys.back().A);
@@ -420,10 +474,12 @@ Eigen::VectorXd solve_ladder(const Samples& s, const GridSpec& spec, const Splin
             z.setZero();
             rnorm = 0;
         } else if (rnorm > tol * bnorm) {
-            Eigen::VectorXd q = vcycle(L, l, r), p = q, Ap;
+            Eigen::VectorXd q(r.size()), p, Ap(r.size());
+            vcycle(L, l, r, q);
+            p = q;
             double rq = r.dot(q);
             while (it < max_iterations) {
-                Ap = A * p;
+                Ap.noalias() = A * p;
                 const double alpha = rq / p.dot(Ap);
                 z += alpha * p;
                 r -= alpha * Ap;
@@ -437,7 +493,7 @@ Eigen::VectorXd solve_ladder(const Samples& s, const GridSpec& spec, const Splin
                     rep.progress->update(std::log(rnorm / bnorm) / std::log(tol), d);
                 }
                 if (rnorm <= tol * bnorm) break;
-                q = vcycle(L, l, r);
+                vcycle(L, l, r, q);
                 const double rq_new = r.dot(q);
                 p = q + (rq_new / rq) * p;
                 rq = rq_new;
