@@ -321,7 +321,8 @@ TerrainResult apply_terrain(Dataset& ds, const std::vector<File>& files, const M
         res.lines.push_back(l.str());
         std::ostringstream ls;
         ls << "dmd: elevation source: " << counts.from_data << " cells from data, " << counts.extrapolated
-           << " extrapolated (no sample within " << o.extrapolation_distance << " m on both sides)";
+           << " extrapolated (no sample within 2 cells, nor on both sides within " << o.extrapolation_distance
+           << " m)";
         if (coast)
             ls << ", " << counts.sea << " sea at the still-water level " << o.still_water_level
                << " m (coastline " << coast->name << ", " << coast->features.size() << " elements; no depth)";
