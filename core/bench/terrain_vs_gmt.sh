@@ -6,7 +6,7 @@
 #   core/bench/terrain_vs_gmt.sh BUILD_DIR
 # Needs `gmt` (Debian package gmt) for the GMT rows; without it prints ours only.
 set -euo pipefail
-build=${1:?usage: terrain_vs_gmt.sh BUILD_DIR}
+build=$(cd "${1:?usage: terrain_vs_gmt.sh BUILD_DIR}" && pwd)  # absolute: the GMT part runs in a temporary folder
 fig=$build/bin/terrain_figures
 [ -x "$fig" ] || fig=$build/core/bench/terrain_figures
 work=$(mktemp -d)
