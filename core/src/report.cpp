@@ -61,7 +61,7 @@ std::string Progress::duration_text(double s) {
     return std::to_string(n / 3600) + " h " + (m < 10 ? "0" : "") + std::to_string(m) + " min";
 }
 
-void Progress::update(double done) {
+void Progress::update(double done, const std::string& detail) {
     if (o_.quiet || finished_) return;
     const double t = now() - t0_;
     if (t < o_.silent_first_s) return;  // short work prints nothing
@@ -75,10 +75,11 @@ void Progress::update(double done) {
     if (tty_) {
         const int w = 30, k = static_cast<int>(frac * w);
         out << "\r" << what_ << " [" << std::string(k, '#') << std::string(w - k, ' ') << "] "
-            << fmt::format("{:3.0f}%", 100 * frac) << "  " << left << "    " << std::flush;
+            << fmt::format("{:3.0f}%", 100 * frac) << "  " << left << (detail.empty() ? "" : "  " + detail)
+            << "\033[K" << std::flush;
     } else {
         out << what_ << ": " << fmt::format("{:.0f}%", 100 * frac) << " after " << duration_text(t) << ", "
-            << left << "\n" << std::flush;
+            << left << (detail.empty() ? "" : ", " + detail) << "\n" << std::flush;
     }
     shown_ = true;
 }

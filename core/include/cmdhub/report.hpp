@@ -61,8 +61,8 @@ public:
     Progress(const Report& report, std::string what, double total, ProgressOptions o = {});
     Progress(const Progress&) = delete;
     Progress& operator=(const Progress&) = delete;
-    // `done` of `total` so far.
-    void update(double done);
+    // `done` of `total` so far; `detail` (e.g. "iteration 30, residual 1e-5") follows the bar.
+    void update(double done, const std::string& detail = "");
     // Ends the bar's line (or says "done" after plain lines); idempotent.
     void finish();
     ~Progress();

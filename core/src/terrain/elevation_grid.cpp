@@ -10,7 +10,6 @@
 
 #include <Eigen/Sparse>
 #include <Eigen/Dense>
-#include <Eigen/IterativeLinearSolvers>
 #include <Eigen/SparseCholesky>
 #include <boost/geometry.hpp>
 #include <boost/geometry/index/rtree.hpp>
@@ -180,12 +179,51 @@ struct System {
     std::size_t used = 0;  // samples on the grid
 };
 
-System build_system(const Samples& s, const GridSpec& spec, const SplineEnergy& e) {
+// Every term of the energy couples nodes at most 2 apart along an axis and 1
+// apart diagonally: 13 offsets (di, dj), in the order of increasing node index.
+constexpr int kStencil[13][2] = {{0, -2}, {-1, -1}, {0, -1}, {1, -1}, {-2, 0}, {-1, 0}, {0, 0},
+                                 {1, 0},  {2, 0},   {-1, 1}, {0, 1},  {1, 1},  {0, 2}};
+
+void build_system(const Samples& s, const GridSpec& spec, const SplineEnergy& e, System& sys) {
     const std::size_t nx = spec.nx, ny = spec.ny, n = nx * ny;
-    // Every term couples nodes at most 2 apart in i and j: accumulate the
-    // normal matrix in a 5 x 5 stencil per node, then write it out in
-    // compressed form directly (no triplet sort).
-    std::vector<double> st(n * 25, 0.0);
+    // The normal matrix is assembled in place in its compressed storage: its
+    // pattern (the 13-point stencil cut at the grid edges) is laid out first,
+    // then every term adds into the slots it touches. (A dense 5 x 5 stencil
+    // per node and a copy into the matrix cost more in page faults than the
+    // arithmetic on a 400 x 300 grid.)
+    // A node's room towards each edge, capped at 2 cells, decides which slots exist:
+    // class = 3 min(i, 2) + min(m - 1 - i, 2).
+    auto cls = [](std::size_t i, std::size_t m) { return int(3 * std::min<std::size_t>(i, 2) + std::min<std::size_t>(m - 1 - i, 2)); };
+    // pos[cx][cy][k]: the place of stencil slot k in a column of class (cx, cy), -1 off the grid.
+    int pos[9][9][13];
+    for (int cx = 0; cx < 9; ++cx)
+        for (int cy = 0; cy < 9; ++cy) {
+            int q = 0;
+            for (int k = 0; k < 13; ++k) {
+                const int di = kStencil[k][0], dj = kStencil[k][1];
+                const bool ok = -(cx / 3) <= di && di <= cx % 3 && -(cy / 3) <= dj && dj <= cy % 3;
+                pos[cx][cy][k] = ok ? q++ : -1;
+            }
+        }
+    int slot_of[5][5];
+    for (auto& r : slot_of)
+        for (int& v : r) v = -1;
+    for (int k = 0; k < 13; ++k) slot_of[kStencil[k][1] + 2][kStencil[k][0] + 2] = k;
+    auto& A = sys.A;
+    A.resize(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(n));
+    A.reserve(static_cast<Eigen::Index>(13 * n));
+    for (std::size_t a = 0; a < n; ++a) {
+        A.startVec(static_cast<Eigen::Index>(a));
+        const long i = long(a % nx), j = long(a / nx);
+        for (const auto& o : kStencil) {
+            const long ii = i + o[0], jj = j + o[1];
+            if (ii >= 0 && jj >= 0 && ii < long(nx) && jj < long(ny))
+                A.insertBack(static_cast<Eigen::Index>(jj * long(nx) + ii), static_cast<Eigen::Index>(a)) = 0.0;
+        }
+    }
+    A.finalize();
+    double* values = A.valuePtr();
+    const int* outer = A.outerIndexPtr();
     Eigen::VectorXd rhs = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(n));
     struct E {
         std::size_t i, j;
@@ -195,8 +233,9 @@ System build_system(const Samples& s, const GridSpec& spec, const SplineEnergy& 
     auto row = [&](std::initializer_list<E> r, double weight, double b = 0) {
         for (const E& p : r) {
             const std::size_t a = p.j * nx + p.i;
-            double* base = &st[a * 25];
-            for (const E& q : r) base[(q.j + 2 - p.j) * 5 + (q.i + 2 - p.i)] += weight * p.c * q.c;
+            const int(&place)[13] = pos[cls(p.i, nx)][cls(p.j, ny)];
+            double* base = values + outer[a];
+            for (const E& q : r) base[place[slot_of[q.j + 2 - p.j][q.i + 2 - p.i]]] += weight * p.c * q.c;
             if (b != 0) rhs[static_cast<Eigen::Index>(a)] += weight * p.c * b;
         }
     };
@@ -251,94 +290,234 @@ System build_system(const Samples& s, const GridSpec& spec, const SplineEnergy& 
             w2, s.z[k]);
         ++used;
     }
-    System sys;
     sys.used = used;
-    auto& A = sys.A;
-    A.resize(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(n));
-    std::size_t nnz = 0;
-    for (double v : st) nnz += v != 0;
-    A.reserve(static_cast<Eigen::Index>(nnz));
-    for (std::size_t a = 0; a < n; ++a) {  // column a: the couplings of node a (symmetric)
-        A.startVec(static_cast<Eigen::Index>(a));
-        const int ia = int(a % nx), ja = int(a / nx);
-        for (int k = 0; k < 25; ++k) {  // slots run in increasing node index
-            const double v = st[a * 25 + std::size_t(k)];
-            if (v == 0) continue;
-            const int c = (ja + k / 5 - 2) * int(nx) + ia + k % 5 - 2;
-            A.insertBack(c, static_cast<Eigen::Index>(a)) = v;
-        }
-    }
-    A.finalize();
     sys.rhs = std::move(rhs);
-    return sys;
 }
 
 // Below this many nodes the sparse Cholesky factorisation is fast; above it we
-// go coarse to fine as GMT's surface does (Smith & Wessel 1990, sec. 4): solve
-// on a grid of twice the spacing, interpolate, and finish with conjugate
-// gradients, which then only has the short wavelengths left to remove.
+// go coarse to fine (solve_ladder).
 constexpr std::size_t kDirectLimit = 12000;
 
-Eigen::VectorXd solve_level(const Samples& s, const GridSpec& spec, const SplineEnergy& e, const char* who) {
-    const bool debug = std::getenv("CMDHUB_TERRAIN_DEBUG") != nullptr;
-    Stopwatch clock;
-    System sys = build_system(s, spec, e);
-    if (debug) std::fprintf(stderr, "level %zux%zu: system %.3f s\n", spec.nx, spec.ny, clock.seconds());
-    if (sys.used < 3) throw InputError(std::string("grid: ") + who + ": fewer than 3 samples lie on the grid");
-    const std::size_t nx = spec.nx, ny = spec.ny;
-    if (nx * ny <= kDirectLimit || nx < 12 || ny < 12) {
-        Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver;
-        solver.compute(sys.A);
-        if (solver.info() != Eigen::Success)
-            throw InputError(std::string("grid: ") + who + ": the system is singular (samples on one line?)");
-        Eigen::VectorXd z = solver.solve(sys.rhs);
-        if (solver.info() != Eigen::Success || !z.allFinite())
-            throw InputError(std::string("grid: ") + who + ": the solver failed (samples on one line?)");
-        return z;
-    }
-    GridSpec coarse = spec;
-    coarse.dx = 2 * spec.dx;
-    coarse.dy = 2 * spec.dy;
-    coarse.nx = (nx + 1) / 2;
-    coarse.ny = (ny + 1) / 2;
-    SplineEnergy ec = e;
-    ec.level_scale = 2 * e.level_scale;
-    const Eigen::VectorXd zc = solve_level(s, coarse, ec, who);
-    Eigen::VectorXd guess(static_cast<Eigen::Index>(nx * ny));
-    for (std::size_t j = 0; j < ny; ++j)
-        for (std::size_t i = 0; i < nx; ++i) {
-            const double fx = (spec.xc(i) - coarse.x0) / coarse.dx - 0.5, fy = (spec.yc(j) - coarse.y0) / coarse.dy - 0.5;
+using SpMat = Eigen::SparseMatrix<double>;
+
+bool direct_level(std::size_t nx, std::size_t ny) { return nx * ny <= kDirectLimit || nx < 12 || ny < 12; }
+
+GridSpec coarser(const GridSpec& spec) {
+    GridSpec c = spec;
+    c.dx = 2 * spec.dx;
+    c.dy = 2 * spec.dy;
+    c.nx = (spec.nx + 1) / 2;
+    c.ny = (spec.ny + 1) / 2;
+    return c;
+}
+
+// Bilinear interpolation from the cell centres of `coarse` (twice the
+// spacing, same corner) to those of `fine`, linear beyond the outer centres:
+// the prolongation P (fine x coarse).
+SpMat prolongation(const GridSpec& fine, const GridSpec& coarse) {
+    std::vector<Eigen::Triplet<double>> t;
+    t.reserve(fine.size() * 4);
+    for (std::size_t j = 0; j < fine.ny; ++j)
+        for (std::size_t i = 0; i < fine.nx; ++i) {
+            const double fx = (fine.xc(i) - coarse.x0) / coarse.dx - 0.5, fy = (fine.yc(j) - coarse.y0) / coarse.dy - 0.5;
             const auto i0 = static_cast<std::size_t>(std::clamp(std::floor(fx), 0.0, double(coarse.nx - 2)));
             const auto j0 = static_cast<std::size_t>(std::clamp(std::floor(fy), 0.0, double(coarse.ny - 2)));
             const double tx = fx - double(i0), ty = fy - double(j0);
-            auto c = [&](std::size_t a, std::size_t b) { return zc[static_cast<Eigen::Index>(b * coarse.nx + a)]; };
-            guess[static_cast<Eigen::Index>(j * nx + i)] =
-                (1 - tx) * (1 - ty) * c(i0, j0) + tx * (1 - ty) * c(i0 + 1, j0) + (1 - tx) * ty * c(i0, j0 + 1) +
-                tx * ty * c(i0 + 1, j0 + 1);
+            const auto r = static_cast<int>(j * fine.nx + i);
+            auto c = [&](std::size_t a, std::size_t b) { return static_cast<int>(b * coarse.nx + a); };
+            t.emplace_back(r, c(i0, j0), (1 - tx) * (1 - ty));
+            t.emplace_back(r, c(i0 + 1, j0), tx * (1 - ty));
+            t.emplace_back(r, c(i0, j0 + 1), (1 - tx) * ty);
+            t.emplace_back(r, c(i0 + 1, j0 + 1), tx * ty);
         }
-    Eigen::ConjugateGradient<Eigen::SparseMatrix<double>, Eigen::Lower | Eigen::Upper,
-                             Eigen::IncompleteCholesky<double, Eigen::Lower, Eigen::NaturalOrdering<int>>> cg;
-    // Relative residual 1e-7: where samples are dense the grid is then within
-    // 1 mm of the 1e-8 solution (0.004 m RMS against the truth either way on
-    // the benchmark sheet); in large voids (unlabelled contours) it stops
-    // ~0.3 m short of the exact minimiser, no further from the truth, at a
-    // sixth of the time (766 against ~100 iterations). GMT's surface also
-    // stops at a convergence limit.
-    cg.setTolerance(1e-7);
-    cg.setMaxIterations(4000);
-    cg.compute(sys.A);
-    if (debug) std::fprintf(stderr, "level %zux%zu: preconditioner at %.3f s\n", nx, ny, clock.seconds());
-    if (cg.info() != Eigen::Success)
-        throw InputError(std::string("grid: ") + who + ": could not precondition the system");
-    Eigen::VectorXd z = cg.solveWithGuess(sys.rhs, guess);
-    if (debug)
-        std::fprintf(stderr, "level %zux%zu: %ld CG iterations (error %g), done at %.3f s\n", nx, ny,
-                     long(cg.iterations()), cg.error(), clock.seconds());
-    if (!z.allFinite()) throw InputError(std::string("grid: ") + who + ": the solver failed");
+    SpMat P(static_cast<Eigen::Index>(fine.size()), static_cast<Eigen::Index>(coarse.size()));
+    P.setFromTriplets(t.begin(), t.end());
+    return P;
+}
+
+// One Gauss-Seidel sweep on A x = b, forward (rows in increasing order) or
+// backward; A is symmetric and stored in full, so column r holds row r, and
+// d holds its diagonal.
+void gauss_seidel(const SpMat& A, const Eigen::VectorXd& d, const Eigen::VectorXd& b, Eigen::VectorXd& x,
+                  bool forward) {
+    const Eigen::Index n = A.outerSize();
+    const double* v = A.valuePtr();
+    const int* inner = A.innerIndexPtr();
+    const int* outer = A.outerIndexPtr();
+    double* xp = x.data();
+    auto relax = [&](Eigen::Index r) {
+        double s = 0;
+        for (int k = outer[r]; k < outer[r + 1]; ++k) s += v[k] * xp[inner[k]];
+        xp[r] += (b[r] - s) / d[r];  // s includes d x_r: the update is the row's residual over d
+    };
+    if (forward)
+        for (Eigen::Index r = 0; r < n; ++r) relax(r);
+    else
+        for (Eigen::Index r = n; r-- > 0;) relax(r);
+}
+
+// The coarse-to-fine ladder: level 0 is the grid asked for, each next one has
+// twice the spacing, down to a level the sparse Cholesky factorisation solves
+// at once. Every level discretises the same continuous energy (its weights
+// scaled by level_scale), so each is both the initial guess of the next finer
+// one (Smith & Wessel 1990, sec. 4, as GMT's surface) and its coarse-grid
+// correction in the multigrid preconditioner below.
+struct Ladder {
+    std::vector<GridSpec> spec;
+    std::vector<System> sys;
+    std::vector<SpMat> P;  // P[l]: from level l + 1 to level l
+    std::vector<double> system_seconds;
+    Eigen::SimplicialLDLT<SpMat> coarsest;
+    // Per level, the V-cycle's right-hand side, correction and residual,
+    // allocated once (a fresh vector per cycle cost page faults).
+    mutable std::vector<Eigen::VectorXd> b, x, res;
+    std::vector<Eigen::VectorXd> diag;
+};
+
+// Geometric multigrid V-cycle from level l, used as the preconditioner of CG
+// on level l: kSweeps forward Gauss-Seidel sweeps before the coarse-grid
+// correction and as many backward ones after it, the coarsest level solved
+// exactly. The post-smoother being the adjoint of the pre-smoother keeps the
+// preconditioner symmetric positive definite, as CG needs (Tatebe 1993, "The
+// multigrid preconditioned conjugate gradient method"). Two sweeps each way
+// took the least time (on the real excerpt and the generated sheets, against
+// one forward and one backward, or one symmetric sweep each way). Where the
+// samples cover only part of the grid, CG with a one-level preconditioner
+// needs thousands of iterations to carry the long-wavelength part of the
+// solution into the empty cells; the coarse levels carry it in a few.
+constexpr int kSweeps = 2;
+
+void vcycle(const Ladder& L, std::size_t l, const Eigen::VectorXd& r, Eigen::VectorXd& x) {
+    if (l + 1 == L.sys.size()) {
+        x = L.coarsest.solve(r);
+        return;
+    }
+    const SpMat& A = L.sys[l].A;
+    x.setZero();
+    for (int k = 0; k < kSweeps; ++k) gauss_seidel(A, L.diag[l], r, x, true);
+    auto& res = L.res[l];
+    res = r;
+    res.noalias() -= A * x;
+    L.b[l + 1].noalias() = L.P[l].transpose() * res;
+    vcycle(L, l + 1, L.b[l + 1], L.x[l + 1]);
+    x.noalias() += L.P[l] * L.x[l + 1];
+    for (int k = 0; k < kSweeps; ++k) gauss_seidel(A, L.diag[l], r, x, false);
+}
+
+struct LevelReport {
+    GridSolveStats* stats = nullptr;
+    Progress* progress = nullptr;
+};
+
+Eigen::VectorXd solve_ladder(const Samples& s, const GridSpec& spec, const SplineEnergy& e, const char* who,
+                             const LevelReport& rep) {
+    const bool debug = std::getenv("CMDHUB_TERRAIN_DEBUG") != nullptr;
+    auto fail = [&](const char* what) { return InputError(std::string("grid: ") + who + ": " + what); };
+    Ladder L;
+    std::size_t levels = 1;
+    for (GridSpec g = spec; !direct_level(g.nx, g.ny); g = coarser(g)) ++levels;
+    L.spec.reserve(levels);  // no System is moved (or copied) when the vectors grow
+    L.sys.reserve(levels);
+    L.P.reserve(levels);
+    L.spec.push_back(spec);
+    SplineEnergy el = e;
+    for (;;) {
+        Stopwatch clock;
+        L.sys.emplace_back();
+        build_system(s, L.spec.back(), el, L.sys.back());
+        L.system_seconds.push_back(clock.seconds());
+        if (L.sys.size() == 1 && L.sys[0].used < 3) throw fail("fewer than 3 samples lie on the grid");
+        const GridSpec g = L.spec.back();  // a copy: push_back below may move the vector
+        if (direct_level(g.nx, g.ny)) break;
+        L.spec.push_back(coarser(g));
+        L.P.push_back(prolongation(g, L.spec.back()));
+        el.level_scale *= 2;
+    }
+    for (const auto& sys : L.sys) L.diag.push_back(sys.A.diagonal());
+    for (const auto& g : L.spec) {
+        const auto n = static_cast<Eigen::Index>(g.size());
+        L.b.emplace_back(n);
+        L.x.emplace_back(n);
+        L.res.emplace_back(n);
+    }
+    Stopwatch clock;
+    L.coarsest.compute(L.sys.back().A);
+    if (L.coarsest.info() != Eigen::Success) throw fail("the system is singular (samples on one line?)");
+    Eigen::VectorXd z = L.coarsest.solve(L.sys.back().rhs);
+    if (L.coarsest.info() != Eigen::Success || !z.allFinite()) throw fail("the solver failed (samples on one line?)");
+    GridSolveStats::Level st0;
+    st0.nx = L.spec.back().nx;
+    st0.ny = L.spec.back().ny;
+    st0.solver = "cholesky";
+    st0.system_seconds = L.system_seconds.back();
+    st0.seconds = clock.seconds();
+    if (rep.stats) rep.stats->levels.push_back(st0);
+    // Relative residual 1e-7. With the multigrid preconditioner this is the
+    // minimiser itself: the grids of the generated sheets and of the real
+    // excerpt do not change by 1 mm down to 1e-11. (With incomplete Cholesky
+    // alone, 1e-7 stopped short of it in the cells far from any sample.)
+    const double tol = 1e-7;
+    const std::size_t max_iterations = 1000;
+    for (std::size_t l = L.sys.size() - 1; l-- > 0;) {
+        Stopwatch lc;
+        const GridSpec& g = L.spec[l];
+        const SpMat& A = L.sys[l].A;
+        const Eigen::VectorXd& b = L.sys[l].rhs;
+        z = L.P[l] * z;  // the coarser level's solution, interpolated: the initial guess
+        // Preconditioned conjugate gradients (Saad 2003, alg. 9.1), written
+        // out so that each iteration can report progress.
+        const double bnorm = b.norm();
+        Eigen::VectorXd r = b - A * z;
+        double rnorm = r.norm();
+        std::size_t it = 0;
+        if (bnorm == 0) {
+            z.setZero();
+            rnorm = 0;
+        } else if (rnorm > tol * bnorm) {
+            Eigen::VectorXd q(r.size()), p, Ap(r.size());
+            vcycle(L, l, r, q);
+            p = q;
+            double rq = r.dot(q);
+            while (it < max_iterations) {
+                Ap.noalias() = A * p;
+                const double alpha = rq / p.dot(Ap);
+                z += alpha * p;
+                r -= alpha * Ap;
+                ++it;
+                rnorm = r.norm();
+                if (rep.progress) {
+                    // The fraction of the way, in decades, from 1 to the tolerance.
+                    char d[96];
+                    std::snprintf(d, sizeof d, "level %zu x %zu, iteration %zu, residual %.1e", g.nx, g.ny, it,
+                                  rnorm / bnorm);
+                    rep.progress->update(std::log(rnorm / bnorm) / std::log(tol), d);
+                }
+                if (rnorm <= tol * bnorm) break;
+                vcycle(L, l, r, q);
+                const double rq_new = r.dot(q);
+                p = q + (rq_new / rq) * p;
+                rq = rq_new;
+            }
+        }
+        if (!z.allFinite()) throw fail("the solver failed");
+        GridSolveStats::Level st;
+        st.nx = g.nx;
+        st.ny = g.ny;
+        st.solver = "cg+multigrid(" + std::to_string(L.sys.size() - l) + " levels)";
+        st.iterations = it;
+        st.residual = bnorm > 0 ? rnorm / bnorm : 0;
+        st.system_seconds = L.system_seconds[l];
+        st.seconds = lc.seconds();
+        if (debug)
+            std::fprintf(stderr, "level %zux%zu: system %.3f s, %s, %zu iterations (residual %g), %.3f s\n", g.nx,
+                         g.ny, st.system_seconds, st.solver.c_str(), st.iterations, st.residual, st.seconds);
+        if (rep.stats) rep.stats->levels.push_back(st);
+    }
     return z;
 }
 
-GridLayer solve_spline(const Samples& s, const GridSpec& spec, const SplineEnergy& e, const char* who) {
+GridLayer solve_spline(const Samples& s, const GridSpec& spec, const SplineEnergy& e, const char* who,
+                       GridSolveStats* stats) {
     if (s.size() < 3)
         throw InputError(std::string("grid: ") + who + " needs at least 3 samples with z (got " +
                          std::to_string(s.size()) + ")");
@@ -361,7 +540,12 @@ GridLayer solve_spline(const Samples& s, const GridSpec& spec, const SplineEnerg
     Samples residual = s;
     for (std::size_t k = 0; k < s.size(); ++k)
         residual.z[k] -= plane[0] + plane[1] * (s.x[k] - xm) + plane[2] * (s.y[k] - ym);
-    const Eigen::VectorXd z = solve_level(residual, spec, e, who);
+    ProgressOptions po;
+    po.silent_first_s = 1.0;  // issue 21: a line when the solve takes more than a second
+    Progress progress("elevation grid", 1.0, po);
+    LevelReport rep{stats, &progress};
+    const Eigen::VectorXd z = solve_ladder(residual, spec, e, who, rep);
+    progress.finish();
     GridLayer g("elevation", spec);
     for (std::size_t j = 0; j < spec.ny; ++j)
         for (std::size_t i = 0; i < spec.nx; ++i) {
@@ -374,10 +558,10 @@ GridLayer solve_spline(const Samples& s, const GridSpec& spec, const SplineEnerg
 
 }  // namespace
 
-GridLayer MinimumCurvatureGridder::grid(const Samples& s, const GridSpec& spec) const {
+GridLayer MinimumCurvatureGridder::grid(const Samples& s, const GridSpec& spec, GridSolveStats* stats) const {
     SplineEnergy e;
     e.sample_weight = w_;
-    return solve_spline(s, spec, e, "mincurv");
+    return solve_spline(s, spec, e, "mincurv", stats);
 }
 
 TensionSplineGridder::TensionSplineGridder(double tension, bool edges_only, double sample_weight)
@@ -385,7 +569,7 @@ TensionSplineGridder::TensionSplineGridder(double tension, bool edges_only, doub
     if (!(t_ >= 0 && t_ <= 1)) throw OptionError("grid: tension must be in [0, 1] (got " + std::to_string(t_) + ")");
 }
 
-GridLayer TensionSplineGridder::grid(const Samples& s, const GridSpec& spec) const {
+GridLayer TensionSplineGridder::grid(const Samples& s, const GridSpec& spec, GridSolveStats* stats) const {
     SplineEnergy e;
     e.sample_weight = w_;
     if (edges_only_) {
@@ -396,15 +580,15 @@ GridLayer TensionSplineGridder::grid(const Samples& s, const GridSpec& spec) con
         e.gradient = t_;
         if (t_ >= 1) e.curvature = 0;
     }
-    return solve_spline(s, spec, e, "tension");
+    return solve_spline(s, spec, e, "tension", stats);
 }
 
-GridLayer grid_elevation(const Samples& s, const GridSpec& spec, const GridOptions& o) {
+GridLayer grid_elevation(const Samples& s, const GridSpec& spec, const GridOptions& o, GridSolveStats* stats) {
     switch (o.method) {
         case GridMethod::Nearest: return NearestNeighbourGridder().grid(s, spec);
-        case GridMethod::MinimumCurvature: return MinimumCurvatureGridder(o.sample_weight).grid(s, spec);
+        case GridMethod::MinimumCurvature: return MinimumCurvatureGridder(o.sample_weight).grid(s, spec, stats);
         case GridMethod::Tension:
-            return TensionSplineGridder(o.tension, o.tension_edges_only, o.sample_weight).grid(s, spec);
+            return TensionSplineGridder(o.tension, o.tension_edges_only, o.sample_weight).grid(s, spec, stats);
     }
     throw OptionError("grid: unknown method");
 }
@@ -466,6 +650,15 @@ GridError grid_error(const GridLayer& g, const std::function<double(double, doub
     e.rms_all = e.cells_all ? std::sqrt(sa / double(e.cells_all)) : 0;
     e.rms_hull = e.cells_hull ? std::sqrt(sh / double(e.cells_hull)) : 0;
     return e;
+}
+
+nlohmann::json GridSolveStats::to_json() const {
+    nlohmann::json a = nlohmann::json::array();
+    for (const auto& l : levels)
+        a.push_back({{"nx", l.nx}, {"ny", l.ny}, {"solver", l.solver}, {"iterations", l.iterations},
+                     {"residual", l.residual}, {"system_seconds", l.system_seconds},
+                     {"seconds", l.seconds}});
+    return a;
 }
 
 nlohmann::json GridError::to_json() const {
