@@ -36,7 +36,20 @@ std::vector<double> interleave(const std::vector<double>& a, const std::vector<d
     }
     return v;
 }
-void split(const std::vector<double>& v, std::vector<double>& a, std::vector<double>& b, std::vector<double>& c) {
+// The normals are stored as float32 (cmd_schema/particle-file.md): a vector of
+// about d0 needs no more, and it saves 12 bytes a particle.
+std::vector<float> interleave_float(const std::vector<double>& a, const std::vector<double>& b,
+                                    const std::vector<double>& c) {
+    std::vector<float> v(3 * a.size());
+    for (std::size_t i = 0; i < a.size(); ++i) {
+        v[3 * i] = static_cast<float>(a[i]);
+        v[3 * i + 1] = static_cast<float>(b[i]);
+        v[3 * i + 2] = static_cast<float>(c[i]);
+    }
+    return v;
+}
+template <class T>
+void split(const std::vector<T>& v, std::vector<double>& a, std::vector<double>& b, std::vector<double>& c) {
     std::size_t n = v.size() / 3;
     a.resize(n); b.resize(n); c.resize(n);
     for (std::size_t i = 0; i < n; ++i) {
@@ -55,7 +68,7 @@ void split(const std::vector<double>& v, std::vector<double>& a, std::vector<dou
 // legacy XDMF Reader, so each particle file stores them.
 static const char* const kConnectivity = "connectivity";
 
-std::string particle_xdmf(const std::string& h5_name, std::size_t n, bool solver_fields) {
+std::string particle_xdmf(const std::string& h5_name, std::size_t n, bool solver_fields, bool normals) {
     std::ostringstream o;
     auto item = [&](const char* field, const char* type, int prec, std::size_t cols) {
         o << "        <DataItem Dimensions=\"" << n;
@@ -79,6 +92,7 @@ std::string particle_xdmf(const std::string& h5_name, std::size_t n, bool solver
     attr("kind", "kind", "UChar", 1, 1);
     attr("id", "id", "UInt", 8, 1);
     attr("group", "group", "Int", 4, 1);
+    if (normals) attr("normal", "normal", "Float", 4, 3);
     if (solver_fields) {
         attr("velocity", "velocity", "Float", 8, 3);
         attr("density", "density", "Float", 8, 1);
@@ -87,18 +101,18 @@ std::string particle_xdmf(const std::string& h5_name, std::size_t n, bool solver
     return o.str();
 }
 
-static std::string single_xdmf(const fs::path& path, std::size_t n, bool sf, double time) {
+static std::string single_xdmf(const fs::path& path, std::size_t n, bool sf, bool normals, double time) {
     std::ostringstream x;
     x << "<?xml version=\"1.0\" ?>\n<Xdmf Version=\"3.0\">\n  <Domain>\n    <Grid Name=\"particles\" GridType=\"Uniform\">\n"
       << "      <Time Value=\"" << time << "\"/>\n"
-      << particle_xdmf(path.filename().string(), n, sf) << "    </Grid>\n  </Domain>\n</Xdmf>\n";
+      << particle_xdmf(path.filename().string(), n, sf, normals) << "    </Grid>\n  </Domain>\n</Xdmf>\n";
     return x.str();
 }
 
 // The root attributes of a particle file (SPEC 9); in a collective write every rank passes the same.
 static void write_attributes(hid_t f, const ParticleAttributes& a) {
     h5::set_attr(f, "format", std::string("cmdhub particles"));
-    h5::set_attr(f, "schema_version", static_cast<std::int32_t>(kParticleSchemaVersion));
+    h5::set_attr(f, "schema_version", static_cast<std::int32_t>(a.schema_version));
     h5::set_attr(f, "d0", a.d0);
     h5::set_attr(f, "n0", static_cast<std::int32_t>(a.n0));
     h5::set_attr(f, "smoothing_length", a.smoothing_length);
@@ -117,14 +131,29 @@ static void write_text_atomic(const fs::path& path, const std::string& text) {
     out.commit();
 }
 
-void write_particle_file(const fs::path& path, const ParticleData& p, const ParticleAttributes& a) {
+// What every writer checks before it writes: the fields agree in length and
+// the version can hold what is written.
+static void check_fields(const fs::path& path, const ParticleData& p, const ParticleAttributes& a) {
     const std::size_t n = p.size();
     if (p.y.size() != n || p.z.size() != n || p.kind.size() != n || p.id.size() != n || p.group.size() != n)
         throw Error(path.string() + ": particle fields of different lengths");
-    const bool sf = p.has_solver_fields();
-    if (sf && (p.vx.size() != n || p.vy.size() != n || p.vz.size() != n || p.density.size() != n ||
-               p.pressure.size() != n))
+    if (p.has_solver_fields() && (p.vx.size() != n || p.vy.size() != n || p.vz.size() != n ||
+                                  p.density.size() != n || p.pressure.size() != n))
         throw Error(path.string() + ": solver fields of different lengths");
+    if (p.has_normals() && (p.normal_x.size() != n || p.normal_y.size() != n || p.normal_z.size() != n))
+        throw Error(path.string() + ": normals of a different length");
+    if (a.schema_version < 1 || a.schema_version > kParticleSchemaVersion)
+        throw Error(path.string() + ": cannot write particle schema version " + std::to_string(a.schema_version) +
+                    " (this cmdhub writes 1 to " + std::to_string(kParticleSchemaVersion) + ")");
+    if (p.has_normals() && a.schema_version < 2)
+        throw Error(path.string() + ": normals need particle schema version 2, not " +
+                    std::to_string(a.schema_version));
+}
+
+void write_particle_file(const fs::path& path, const ParticleData& p, const ParticleAttributes& a) {
+    const std::size_t n = p.size();
+    check_fields(path, p, a);
+    const bool sf = p.has_solver_fields(), nm = p.has_normals();
     AtomicOutput out;
     auto tmp = out.add(path);
     auto xmf_tmp = out.add(fs::path(path.string() + ".xmf"));
@@ -136,6 +165,7 @@ void write_particle_file(const fs::path& path, const ParticleData& p, const Part
         h5::write(g, "kind", p.kind);
         h5::write(g, "id", p.id);
         h5::write(g, "group", p.group);
+        if (nm) h5::write(g, "normal", interleave_float(p.normal_x, p.normal_y, p.normal_z), 3);
         if (sf) {
             h5::write(g, "velocity", interleave(p.vx, p.vy, p.vz), 3);
             h5::write(g, "density", p.density);
@@ -146,7 +176,7 @@ void write_particle_file(const fs::path& path, const ParticleData& p, const Part
     }
     {
         std::ofstream xf(xmf_tmp);
-        xf << single_xdmf(path, n, sf, a.time);
+        xf << single_xdmf(path, n, sf, nm, a.time);
         if (!xf) throw Error(path.string() + ".xmf: cannot write");
     }
     out.commit();
@@ -164,6 +194,10 @@ std::size_t write_particle_file_collective(const fs::path& path, const ParticleD
         return n;
     }
     const bool sf = p.has_solver_fields();
+    // Normals on one rank are normals on all: the file has them for every row or none.
+    int nm_local = p.has_normals() ? 1 : 0, nm_any = 0;
+    MPI_Allreduce(&nm_local, &nm_any, 1, MPI_INT, MPI_MAX, comm);
+    const bool nm = nm_any != 0;
     unsigned long long mine = n, offset = 0, total = 0;
     MPI_Exscan(&mine, &offset, 1, MPI_UNSIGNED_LONG_LONG, MPI_SUM, comm);
     if (rank == 0) offset = 0;
@@ -176,9 +210,9 @@ std::size_t write_particle_file_collective(const fs::path& path, const ParticleD
     const fs::path tmp = path.parent_path() / tmp_name;
     std::string error;
     try {
-        if (p.y.size() != n || p.z.size() != n || p.kind.size() != n || p.id.size() != n || p.group.size() != n ||
-            (sf && (p.vx.size() != n || p.density.size() != n || p.pressure.size() != n)))
-            throw Error(path.string() + ": particle fields of different lengths");
+        check_fields(path, p, a);
+        if (nm && !p.has_normals() && n > 0)
+            throw Error(path.string() + ": normals on some ranks and not on this one");
         const std::size_t N = total, o = offset;
         {
             h5::Handle f = h5::create_file_parallel(tmp, mpi_comm_f);
@@ -189,6 +223,7 @@ std::size_t write_particle_file_collective(const fs::path& path, const ParticleD
             h5::write_slab(g, "kind", p.kind.data(), n, 1, N, o);
             h5::write_slab(g, "id", p.id.data(), n, 1, N, o);
             h5::write_slab(g, "group", p.group.data(), n, 1, N, o);
+            if (nm) h5::write_slab(g, "normal", interleave_float(p.normal_x, p.normal_y, p.normal_z).data(), n, 3, N, o);
             if (sf) {
                 h5::write_slab(g, "velocity", interleave(p.vx, p.vy, p.vz).data(), n, 3, N, o);
                 h5::write_slab(g, "density", p.density.data(), n, 1, N, o);
@@ -226,7 +261,7 @@ std::size_t write_particle_file_collective(const fs::path& path, const ParticleD
             auto xmf_tmp = out.add(fs::path(path.string() + ".xmf"));
             {
                 std::ofstream xf(xmf_tmp);
-                xf << single_xdmf(path, total, sf, a.time);
+                xf << single_xdmf(path, total, sf, nm, a.time);
                 if (!xf) throw Error(path.string() + ".xmf: cannot write");
             }
             out.commit();
@@ -263,6 +298,7 @@ ParticleData read_particle_file_rows(const fs::path& path, ParticleAttributes* a
         a->crs_epsg = h5::get_attr<std::int32_t>(f, "crs_epsg", file);
         a->time = h5::get_attr<double>(f, "time", file);
         a->step = h5::get_attr<std::int64_t>(f, "step", file);
+        a->schema_version = v;
     }
     h5::Handle g = h5::open_group(f, "particles", file);
     ParticleData p;
@@ -278,6 +314,11 @@ ParticleData read_particle_file_rows(const fs::path& path, ParticleAttributes* a
     same("id", p.id.size(), rows);
     p.group = h5::read_rows<std::int32_t>(g, "group", file, 1, begin, count, &rows);
     same("group", p.group.size(), rows);
+    // Version 1 has no normals (a dataset of that name there is not ours).
+    if (v >= 2 && h5::exists(g, "normal")) {
+        split(h5::read_rows<float>(g, "normal", file, 3, begin, count, &rows), p.normal_x, p.normal_y, p.normal_z);
+        same("normal", p.normal_x.size(), rows);
+    }
     if (h5::exists(g, "density")) {
         split(h5::read_rows<double>(g, "velocity", file, 3, begin, count, &rows), p.vx, p.vy, p.vz);
         same("velocity", p.vx.size(), rows);
@@ -296,7 +337,7 @@ void write_xdmf_series(const fs::path& path, const std::vector<SnapshotEntry>& s
       << "    <Grid Name=\"snapshots\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
     for (const auto& s : snaps) {
         x << "    <Grid Name=\"particles\" GridType=\"Uniform\">\n      <Time Value=\"" << s.time << "\"/>\n"
-          << particle_xdmf(s.h5_name, s.n, sf) << "    </Grid>\n";
+          << particle_xdmf(s.h5_name, s.n, sf, s.normals) << "    </Grid>\n";
     }
     x << "    </Grid>\n  </Domain>\n</Xdmf>\n";
     write_text_atomic(path, x.str());

@@ -3,3 +3,7 @@ file(GLOB CORE_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test
 if(CORE_TEST_SOURCES)
   cmd_add_test(NAME core_tests SOURCES ${CORE_TEST_SOURCES})
 endif()
+# The collective particle file write under mpirun (2 and 3 ranks, the last one empty).
+cmd_add_test(NAME core_particle_file_collective SOURCES particle_file_collective.cpp LIBRARIES MPI::MPI_C
+             MPI_RANKS 2 3)
+target_compile_definitions(core_particle_file_collective PRIVATE OMPI_SKIP_MPICXX=1 MPICH_SKIP_MPICXX=1)

@@ -10,7 +10,12 @@
 
 namespace cmd {
 
-constexpr int kParticleSchemaVersion = 1;
+// 2: every height is a surface (the elevation grid's z + h is the solid
+// surface, the top boundary particle d0/2 below it; a fluid region's surface
+// is the water surface, the top fluid particle d0/2 below it) and boundary
+// particles may carry /particles/normal. 1: the top boundary particle at the
+// grid's z + h, the solid surface d0/2 above it; no normals. Both are read.
+constexpr int kParticleSchemaVersion = 2;
 
 enum ParticleKind : std::uint8_t { kFluid = 0, kBoundary = 1 };
 
@@ -20,7 +25,12 @@ enum ParticleKind : std::uint8_t { kFluid = 0, kBoundary = 1 };
 constexpr std::int32_t kGroundGroup = 0;
 
 // Structure of arrays. The solver fields (velocity, density, pressure) are
-// empty in a particle city model and filled in snapshots.
+// empty in a particle city model and filled in snapshots. The normals
+// (schema 2) are, for a boundary particle, the vector from it to the nearest
+// point of the fluid side of the solid surface (the ghost node of the
+// modified dynamic boundary condition, English et al. 2022, is at position +
+// 2 normal), zero for fluid; empty when the file has none (every version-1
+// file).
 struct ParticleData {
     std::vector<double> x, y, z;
     std::vector<std::uint8_t> kind;
@@ -28,9 +38,11 @@ struct ParticleData {
     std::vector<std::int32_t> group;
     std::vector<double> vx, vy, vz;
     std::vector<double> density, pressure;
+    std::vector<double> normal_x, normal_y, normal_z;
 
     std::size_t size() const { return x.size(); }
     bool has_solver_fields() const { return !density.empty(); }
+    bool has_normals() const { return !normal_x.empty(); }
     void reserve(std::size_t n);
     void push(double px, double py, double pz, std::uint8_t k, std::uint64_t pid, std::int32_t g);
 };
@@ -42,6 +54,10 @@ struct ParticleAttributes {
     int crs_epsg = 0;              // 0 when unknown
     double time = 0;               // s (snapshots)
     std::int64_t step = 0;         // (snapshots)
+    // The file's convention (kParticleSchemaVersion above): read from the
+    // file; written as given, so that a file made from a version-1 model can
+    // keep saying so (a file with normals must be version 2).
+    int schema_version = kParticleSchemaVersion;
 };
 
 // Writes `path` and `path.xmf` atomically. Throws Error on failure.
@@ -62,14 +78,17 @@ ParticleData read_particle_file_rows(const std::filesystem::path& path, Particle
 std::size_t write_particle_file_collective(const std::filesystem::path& path, const ParticleData& local,
                                            const ParticleAttributes& a, int mpi_comm_f);
 
-// XDMF for one particle file (`h5_name` relative to the .xmf), as text.
-std::string particle_xdmf(const std::string& h5_name, std::size_t n, bool solver_fields);
+// XDMF for one particle file (`h5_name` relative to the .xmf), as text; with
+// `normals` the normal vectors as an attribute (ParaView draws them with the
+// Glyph filter).
+std::string particle_xdmf(const std::string& h5_name, std::size_t n, bool solver_fields, bool normals = false);
 
 // XDMF temporal collection over snapshots, for ParaView's time slider.
 struct SnapshotEntry {
     double time;
     std::string h5_name;   // relative to the series file
     std::size_t n;
+    bool normals = false;  // the snapshot holds /particles/normal
 };
 void write_xdmf_series(const std::filesystem::path& path, const std::vector<SnapshotEntry>& snaps,
                        bool solver_fields);
