@@ -255,9 +255,11 @@ int make(Args args) {
 // ---------------------------------------------------------------- the solid
 
 // The solid (ground and buildings) as the boundary particles' centres bound
-// it: the column tops Z = z + h on the lattice of column centres. A point is
-// inside when the four column centres around it all have a top above it; it
-// is inside building B when those four columns all belong to B.
+// it: the top particles' heights on the lattice of column centres, Z = z + h
+// less `below` (d0/2 in a model of particle schema 2, where the grids' Z is
+// the solid surface; 0 in a version-1 model, whose top particles stand at Z).
+// A point is inside when the four column centres around it all have a top
+// above it; it is inside building B when those four columns all belong to B.
 struct Solid {
     cmd::GridSpec s;
     std::vector<double> top;
@@ -268,7 +270,7 @@ struct Solid {
     };
     std::map<int, Box> box;
 
-    explicit Solid(const cmd::Dataset& d) {
+    Solid(const cmd::Dataset& d, double below) {
         auto need = [&](const char* n) -> const cmd::GridLayer& {
             auto it = d.grids.find(n);
             if (it == d.grids.end()) throw cmd::InputError(std::string("CMD file has no '") + n + "' grid");
@@ -284,7 +286,7 @@ struct Solid {
         for (std::size_t j = 0; j < s.ny; ++j)
             for (std::size_t i = 0; i < s.nx; ++i) {
                 const std::size_t k = j * s.nx + i;
-                top[k] = z.values[k] + (h.values[k] > 0 ? h.values[k] : 0.0f);
+                top[k] = z.values[k] + (h.values[k] > 0 ? h.values[k] : 0.0f) - below;
                 building[k] = h.values[k] > 0 ? static_cast<int>(std::lround(id.values[k])) : 0;
                 if (building[k]) {
                     auto& b = box[building[k]];
@@ -360,9 +362,9 @@ int check(Args args) {
     if (cmd_path.empty() || model_path.empty() || run.empty())
         throw cmd::OptionError("check: --cmd, --model and --run are required");
 
-    const Solid solid(cmd::read_cmd_file(cmd_path));
     cmd::ParticleAttributes mattr;
     const cmd::ParticleData model = cmd::read_particle_file(model_path, &mattr);
+    const Solid solid(cmd::read_cmd_file(cmd_path), mattr.schema_version >= 2 ? 0.5 * mattr.d0 : 0.0);
     const nlohmann::json rep = read_json(run / "report.json");
     const auto& sph = rep.at("sph");
     const double d0 = mattr.d0;
@@ -672,6 +674,11 @@ int strip_group(Args args) {
             continue;
         }
         q.push(p.x[i], p.y[i], p.z[i], p.kind[i], p.id[i], p.group[i]);
+        if (p.has_normals()) {
+            q.normal_x.push_back(p.normal_x[i]);
+            q.normal_y.push_back(p.normal_y[i]);
+            q.normal_z.push_back(p.normal_z[i]);
+        }
     }
     if (!n) throw cmd::InputError(args.a[0] + ": no boundary particle of group " + args.a[2]);
     cmd::write_particle_file(args.a[1], q, at);
@@ -725,6 +732,11 @@ int tamper(Args args) {
             q.vz.push_back(p.vz[i]);
             q.density.push_back(p.density[i]);
             q.pressure.push_back(p.pressure[i]);
+            if (p.has_normals()) {
+                q.normal_x.push_back(p.normal_x[i]);
+                q.normal_y.push_back(p.normal_y[i]);
+                q.normal_z.push_back(p.normal_z[i]);
+            }
         }
         cmd::write_particle_file(dst, q, a);
     }

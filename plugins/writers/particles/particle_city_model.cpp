@@ -91,8 +91,23 @@ std::size_t grow(ParticleData& p, std::size_t n) {
     p.kind.resize(at + n);
     p.id.resize(at + n);
     p.group.resize(at + n);
+    p.normal_x.resize(at + n);
+    p.normal_y.resize(at + n);
+    p.normal_z.resize(at + n);
     return at;
 }
+
+// Tells `progress` the particles made so far about every 2^16 particles.
+struct ProgressTick {
+    const std::function<void(std::size_t)>& f;
+    std::size_t next = 0;
+    void operator()(std::size_t done) {
+        if (f && done >= next) {
+            f(done);
+            next = done + 65536;
+        }
+    }
+};
 
 }  // namespace
 
@@ -239,10 +254,25 @@ std::vector<double> BoundaryParticleSampler::neighbourhood_min(const std::vector
 }
 
 std::vector<std::uint32_t> BoundaryParticleSampler::column_counts(const ModelGrid& g) const {
-    const std::size_t n = g.size();
+    const std::size_t n = g.size(), nx = g.spec.nx, ny = g.spec.ny, r = static_cast<std::size_t>(n0_);
     std::vector<double> Z(n);
     for (std::size_t k = 0; k < n; ++k) Z[k] = g.top(k);
-    const std::vector<double> m = neighbourhood_min(Z, g.spec.nx, g.spec.ny, n0_);
+    // The neighbourhood reaches n0 columns beyond the model's edge, where the
+    // solid continues as ModelGrid::beyond says: pad the grid with it.
+    const std::size_t px = nx + 2 * r, py = ny + 2 * r;
+    std::vector<double> padded(px * py);
+    for (std::size_t jp = 0; jp < py; ++jp)
+        for (std::size_t ip = 0; ip < px; ++ip) {
+            const bool in = ip >= r && ip < nx + r && jp >= r && jp < ny + r;
+            const std::size_t i = std::clamp(ip, r, nx + r - 1) - r, j = std::clamp(jp, r, ny + r - 1) - r;
+            const std::size_t k = j * nx + i;
+            padded[jp * px + ip] = in ? Z[k] : g.beyond(k);
+        }
+    const std::vector<double> mp = neighbourhood_min(padded, px, py, n0_);
+    std::vector<double> m(n);
+    for (std::size_t j = 0; j < ny; ++j)
+        std::copy(mp.begin() + static_cast<std::ptrdiff_t>((j + r) * px + r),
+                  mp.begin() + static_cast<std::ptrdiff_t>((j + r) * px + r + nx), m.begin() + static_cast<std::ptrdiff_t>(j * nx));
     std::vector<std::uint32_t> counts(n);
     for (std::size_t k = 0; k < n; ++k) {
         // Paper 2.(1)b: a = 0 .. floor((Z - min_N Z) / d0 + 1/2) + (n0 - 1).
@@ -260,31 +290,115 @@ std::vector<std::uint32_t> BoundaryParticleSampler::column_counts(const ModelGri
 }
 
 std::size_t BoundaryParticleSampler::sample(const ModelGrid& g, const std::vector<std::uint32_t>& counts,
-                                            ParticleData& out, std::uint64_t& next_id) const {
+                                            ParticleData& out, std::uint64_t& next_id,
+                                            const std::function<void(std::size_t)>& progress) const {
     std::size_t n = 0;
     for (auto c : counts) n += c;
-    std::size_t q = grow(out, n);
+    const std::size_t q0 = grow(out, n);
+    std::size_t q = q0;
+    ProgressTick tick{progress};
     for (std::size_t j = 0; j < g.spec.ny; ++j) {
         const double y = g.spec.yc(j);
         for (std::size_t i = 0; i < g.spec.nx; ++i) {
             const std::size_t k = j * g.spec.nx + i;
             const double x = g.spec.xc(i), Z = g.top(k);
-            // Particles of a building column above its ground belong to the
-            // building; those below (closing the wall into the ground) to the ground.
-            const double building_floor = g.z[k] - 0.5 * d0_;
+            // Particles of a building column above its ground surface belong
+            // to the building; those below (closing the wall into the ground)
+            // to the ground.
+            const double ground = g.z[k];
             const std::int32_t b = g.h[k] > 0 ? g.building[k] : kGroundGroup;
-            for (std::uint32_t a = 0; a < counts[k]; ++a, ++q) {
-                const double z = Z - a * d0_;
-                out.x[q] = x;
-                out.y[q] = y;
-                out.z[q] = z;
-                out.kind[q] = kBoundary;
-                out.id[q] = next_id++;
-                out.group[q] = z > building_floor ? b : kGroundGroup;
+            for (std::uint32_t a = 0; a < counts[k]; ++a) {
+                const double z = Z - (a + 0.5) * d0_;
+                out.x[q + a] = x;
+                out.y[q + a] = y;
+                out.z[q + a] = z;
+                out.kind[q + a] = kBoundary;
+                out.id[q + a] = next_id++;
+                out.group[q + a] = z > ground ? b : kGroundGroup;
             }
+            boundary_normals(g, i, j, out.z.data() + q, counts[k], out.normal_x.data() + q, out.normal_y.data() + q,
+                             out.normal_z.data() + q);
+            q += counts[k];
+        }
+        tick(q - q0);
+    }
+    if (progress) progress(n);
+    return n;
+}
+
+void boundary_normals(const ModelGrid& g, std::size_t i, std::size_t j, const double* zp, std::size_t n,
+                      double* vx, double* vy, double* vz) {
+    if (n == 0) return;
+    const GridSpec& s = g.spec;
+    const double d0 = s.dx, eps = 1e-6 * d0;
+    const long nx = static_cast<long>(s.nx), ny = static_cast<long>(s.ny);
+    const long ci = static_cast<long>(i), cj = static_cast<long>(j);
+    const double Zc = g.top(j * s.nx + i);
+    // The top of column (a, b), beyond the edge as ModelGrid::beyond says.
+    auto top_at = [&](long a, long b) {
+        const bool in = a >= 0 && b >= 0 && a < nx && b < ny;
+        const auto k = static_cast<std::size_t>(std::clamp(b, 0L, ny - 1) * nx + std::clamp(a, 0L, nx - 1));
+        return in ? g.top(k) : g.beyond(k);
+    };
+    // Horizontal offset from the column centre to the nearest point of a
+    // column `d` columns away: (|d| - 1/2) d0 towards it.
+    auto offset = [&](long d) { return d == 0 ? 0.0 : (d > 0 ? (d - 0.5) * d0 : (d + 0.5) * d0); };
+    struct Candidate { double dx, dy, top; };
+    // Lower columns only: a column whose top is not below Z_c is farther than
+    // the column's own top for every particle of it.
+    thread_local std::vector<Candidate> cand;
+    thread_local std::vector<double> best;
+    cand.clear();
+    best.assign(n, 0.0);
+    double farthest = 0;
+    for (std::size_t a = 0; a < n; ++a) {
+        best[a] = Zc - zp[a];
+        farthest = std::max(farthest, best[a]);
+    }
+    auto dist = [](const Candidate& c, double z) {
+        const double dz = std::max(0.0, c.top - z);
+        return std::sqrt(c.dx * c.dx + c.dy * c.dy + dz * dz);
+    };
+    // Rings of columns at Chebyshev distance k are at least (k - 1/2) d0 away.
+    for (long k = 1; (static_cast<double>(k) - 0.5) * d0 <= farthest + eps; ++k) {
+        auto visit = [&](long a, long b) {
+            const double t = top_at(a, b);
+            if (!(t < Zc)) return;
+            const Candidate c{offset(a - ci), offset(b - cj), t};
+            cand.push_back(c);
+        };
+        const std::size_t before = cand.size();
+        for (long a = ci - k; a <= ci + k; ++a) visit(a, cj - k), visit(a, cj + k);
+        for (long b = cj - k + 1; b <= cj + k - 1; ++b) visit(ci - k, b), visit(ci + k, b);
+        if (cand.size() == before) continue;
+        farthest = 0;
+        for (std::size_t a = 0; a < n; ++a) {
+            for (std::size_t c = before; c < cand.size(); ++c) best[a] = std::min(best[a], dist(cand[c], zp[a]));
+            farthest = std::max(farthest, best[a]);
         }
     }
-    return n;
+    // Among the nearest (within eps): largest z component, then smallest x, then smallest y.
+    auto better = [eps](double ax, double ay, double az, double bx, double by, double bz) {
+        if (std::abs(az - bz) > eps) return az > bz;
+        if (std::abs(ax - bx) > eps) return ax < bx;
+        return ay < by - eps;
+    };
+    for (std::size_t a = 0; a < n; ++a) {
+        double bx = 0, by = 0, bz = Zc - zp[a];  // the column's own top
+        bool own_near = bz <= best[a] + eps;
+        bool have = own_near;
+        for (const Candidate& c : cand) {
+            if (dist(c, zp[a]) > best[a] + eps) continue;
+            const double cz = std::max(0.0, c.top - zp[a]);
+            if (!have || better(c.dx, c.dy, cz, bx, by, bz)) {
+                bx = c.dx, by = c.dy, bz = cz;
+                have = true;
+            }
+        }
+        vx[a] = bx;
+        vy[a] = by;
+        vz[a] = bz;
+    }
 }
 
 // ---------------------------------------------------------------------------
@@ -350,10 +464,11 @@ std::string add_side_walls(ModelGrid& g, const std::string& sides, double top, i
 
 FluidParticleSampler::FluidParticleSampler(double d0, double clearance_d0) : d0_(d0), clearance_(clearance_d0 * d0) {
     // Columns are d0 apart, so a fluid particle can only come within d0/2 of
-    // a boundary particle of its own column, whose top is Z.
-    if (!(clearance_d0 >= 0.5) || !std::isfinite(clearance_d0))
-        throw OptionError("particles.fluid-clearance: must be at least 0.5 (in units of d0) so that no fluid "
-                          "particle is within d0/2 of the boundary, not " + num(clearance_d0));
+    // a boundary particle of its own column, whose top particle is d0/2 below Z.
+    if (!(clearance_d0 >= 0) || !std::isfinite(clearance_d0))
+        throw OptionError("particles.fluid-clearance: must be at least 0 (in units of d0: the lowest fluid particle's "
+                          "centre at or above the ground or roof, so that none is within d0/2 of the boundary), not " +
+                          num(clearance_d0));
 }
 
 FluidParticleSampler::Columns FluidParticleSampler::columns(const ModelGrid& g,
@@ -381,8 +496,8 @@ FluidParticleSampler::Columns FluidParticleSampler::columns(const ModelGrid& g,
                 const std::size_t k = j * s.nx + i;
                 ++inside;
                 if (c.region[k] != 0) continue;  // an earlier region has it
-                // Levels S - m d0 >= Z + clearance (1e-9 d0 for rounding).
-                double levels = std::floor((fr.surface(g, k) - g.top(k) - clearance_) / d0_ + 1e-9);
+                // Levels S - (m + 1/2) d0 >= Z + clearance (1e-9 d0 for rounding).
+                double levels = std::floor((fr.surface(g, k) - g.top(k) - clearance_) / d0_ - 0.5 + 1e-9);
                 if (levels < 0) continue;
                 if (levels > kMaxLayers)
                     throw OptionError("fluid region '" + fr.text + "' would stack " + num(levels) +
@@ -407,9 +522,13 @@ FluidParticleSampler::Columns FluidParticleSampler::columns(const ModelGrid& g,
 }
 
 std::size_t FluidParticleSampler::sample(const ModelGrid& g, const std::vector<FluidRegion>& regions,
-                                         const Columns& c, ParticleData& out, std::uint64_t& next_id) const {
-    std::size_t q = grow(out, c.total);
+                                         const Columns& c, ParticleData& out, std::uint64_t& next_id,
+                                         const std::function<void(std::size_t)>& progress) const {
+    const std::size_t q0 = grow(out, c.total);
+    std::size_t q = q0;
+    ProgressTick tick{progress};
     for (std::size_t j = 0; j < g.spec.ny; ++j) {
+        tick(q - q0);
         const double y = g.spec.yc(j);
         for (std::size_t i = 0; i < g.spec.nx; ++i) {
             const std::size_t k = j * g.spec.nx + i;
@@ -419,13 +538,15 @@ std::size_t FluidParticleSampler::sample(const ModelGrid& g, const std::vector<F
             for (std::uint32_t m = 0; m < c.count[k]; ++m, ++q) {
                 out.x[q] = x;
                 out.y[q] = y;
-                out.z[q] = S - m * d0_;
+                out.z[q] = S - (m + 0.5) * d0_;
                 out.kind[q] = kFluid;
                 out.id[q] = next_id++;
                 out.group[q] = group;
+                out.normal_x[q] = out.normal_y[q] = out.normal_z[q] = 0;
             }
         }
     }
+    if (progress) progress(c.total);
     return c.total;
 }
 

@@ -3,8 +3,15 @@
 // elevation and building grids, fluid particles in user-given regions.
 // Everything here works on one ModelGrid: the grids resampled to the particle
 // spacing d0, so that grid point (i, j) is a particle column.
+//
+// Heights are surfaces (particle schema 2, cmd_schema/particle-file.md): the
+// solid of column c is the prism |x - x_c| <= d0/2, |y - y_c| <= d0/2,
+// z <= Z_c = z + h, so its top boundary particle stands d0/2 below Z_c; a
+// fluid region's surface S is the water surface, its top particle d0/2
+// below S. Each particle stands for a d0 cube centred on it.
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -31,8 +38,11 @@ struct ModelGrid {
     bool resampled = false;              // false when the input grids were used as they are
 
     std::size_t size() const { return spec.size(); }
-    // Z = z + h, the surface the boundary particles follow (SPEC 9).
+    // Z = z + h, the solid surface of the column (SPEC 9's Z).
     double top(std::size_t k) const { return z[k] + h[k]; }
+    // The top of the solid beyond the model's edge next to edge column k:
+    // outside the model the edge columns continue outwards.
+    double beyond(std::size_t k) const { return top(k); }
 };
 
 // Builds the ModelGrid from the dataset's `elevation`, `building_height` and
@@ -59,12 +69,13 @@ std::string add_side_walls(ModelGrid& g, const std::string& sides, double top, i
 enum class Resampling { Bilinear, Nearest };
 std::vector<double> resample(const GridLayer& layer, const GridSpec& target, Resampling how);
 
-// Boundary particles, paper 2.(1)b: for each grid point (i, j),
-//   X = (x_i, y_j, Z_ij - a d0),  a = 0 .. A_ij,
+// Boundary particles, paper 2.(1)b with the surface convention: for each
+// grid point (i, j),
+//   X = (x_i, y_j, Z_ij - (a + 1/2) d0),  a = 0 .. A_ij,
 //   A_ij = floor((Z_ij - min_N Z) / d0 + 1/2) + (n0 - 1),
-// N the (2 n0 + 1)^2 neighbourhood of (i, j). At the edge of the model the
-// neighbourhood is clipped to the grid: nothing exists outside the model, so
-// no wall is built facing outwards (the solver closes its domain itself).
+// N the (2 n0 + 1)^2 neighbourhood of (i, j), where columns beyond the model's
+// edge have the top ModelGrid::beyond gives. Every particle gets its normal
+// (boundary_normal below).
 class BoundaryParticleSampler {
 public:
     BoundaryParticleSampler(double d0, int n0);
@@ -77,10 +88,12 @@ public:
     // an absurd number of particles (a height error in the data).
     std::vector<std::uint32_t> column_counts(const ModelGrid& g) const;
     // Appends the boundary particles (kind 1, ids from next_id, group = the
-    // building id for particles of a building column above its ground level
-    // (z_p > z - d0/2), 0 = ground). Returns the number added.
-    std::size_t sample(const ModelGrid& g, const std::vector<std::uint32_t>& counts,
-                       ParticleData& out, std::uint64_t& next_id) const;
+    // building id for particles of a building column above its ground
+    // surface (z_p > z: the cube they stand for is mostly in the building),
+    // 0 = ground) with their normals. Returns the number added. `progress`,
+    // when given, is told the particles made so far, now and then.
+    std::size_t sample(const ModelGrid& g, const std::vector<std::uint32_t>& counts, ParticleData& out,
+                       std::uint64_t& next_id, const std::function<void(std::size_t)>& progress = {}) const;
 
     double d0() const { return d0_; }
     int n0() const { return n0_; }
@@ -89,6 +102,22 @@ private:
     double d0_;
     int n0_;
 };
+
+// The normal of boundary particles (issue 16, for the modified dynamic
+// boundary condition of English et al. 2022): the vector from a boundary
+// particle to the nearest point of the fluid side of the solid surface, so
+// that its ghost node, position + 2 normal, is its mirror image through the
+// surface. The solid is the union of the column prisms (the convention
+// above), continued beyond the model's edge by ModelGrid::beyond; the fluid
+// side is everything above the columns' tops. Candidates are the column's own
+// top and every column lower than it (the rest cannot be nearer); where
+// several points are equally near (within 1e-6 d0: the top particle of a wall
+// or a step, a thin wall), the vector with the largest z component wins, then
+// the smallest x, then the smallest y component, so that the choice does not
+// depend on rounding. Computes the normals of the particles of column (i, j)
+// at heights zp[0..n) into nx, ny, nz.
+void boundary_normals(const ModelGrid& g, std::size_t i, std::size_t j, const double* zp, std::size_t n,
+                      double* nx, double* ny, double* nz);
 
 // A body of water given by the user (SPEC 9 "Fluid"): a box in x-y, x in
 // [xmin, xmax), y in [ymin, ymax), and its water surface, either one
@@ -110,12 +139,16 @@ struct FluidRegion {
 };
 
 // Fluid particles on the d0 lattice: in each column whose centre lies in a
-// region, at S - m d0 (m = 0, 1, ...) for every level at least
-// clearance * d0 above the column's top Z = z + h, where S is the region's
-// surface. The top fluid layer is the water surface, the lowest is at least
-// clearance * d0 over the ground or roof, so no fluid is ever inside a
-// building, and (clearance >= 1/2, columns d0 apart) none is within d0/2 of
-// a boundary particle. A column in several regions belongs to the first.
+// region, at S - (m + 1/2) d0 (m = 0, 1, ...) for every level whose centre is
+// at least clearance * d0 above the column's solid surface Z = z + h, where S
+// is the region's water surface. So the top particle stands d0/2 below the
+// water surface and, with the default clearance of 1/2, the lowest d0/2 above
+// the ground or roof where the depth S - Z is a whole number of d0, and
+// between d0/2 and 3 d0/2 above it where it is not: the depth made is the
+// asked one rounded down to whole layers (clearance 0: to the nearest). No
+// fluid is ever inside a building and (clearance >= 0, columns d0 apart) none
+// is within d0/2 of a boundary particle. A column in several regions belongs
+// to the first.
 class FluidParticleSampler {
 public:
     FluidParticleSampler(double d0, double clearance_d0);
@@ -131,9 +164,11 @@ public:
     // model or makes no particle (its surface is below every column's top
     // plus the clearance): such a region is a mistake in the command.
     Columns columns(const ModelGrid& g, const std::vector<FluidRegion>& regions) const;
-    // Appends fluid particles (kind 0, group = region number 1, 2, ...).
+    // Appends fluid particles (kind 0, group = region number 1, 2, ...; normal
+    // zero); `progress` as for the boundary.
     std::size_t sample(const ModelGrid& g, const std::vector<FluidRegion>& regions, const Columns& c,
-                       ParticleData& out, std::uint64_t& next_id) const;
+                       ParticleData& out, std::uint64_t& next_id,
+                       const std::function<void(std::size_t)>& progress = {}) const;
 
     double clearance() const { return clearance_; }
 

@@ -49,8 +49,9 @@ public:
                          "xmin,ymin,xmax,ymax,depth: water `depth` m above the ground elevation over the box",
                          fluid_depths_);
         o.add("fluid-clearance",
-              "lowest fluid particle at least this far above the ground or roof, in units of d0 (>= 0.5)",
-              clearance_, 1.0);
+              "the lowest fluid particle's centre at least this far above the ground or roof surface, in units of "
+              "d0 (>= 0; 0.5: depths rounded down to whole layers, 0: to the nearest)",
+              clearance_, 0.5);
         o.add("walls",
               "close these sides of the model with walls n0 columns thick (any of x- x+ y- y+): their ground is "
               "raised to wall-top, so that water stays in; beyond the paper",
@@ -131,6 +132,9 @@ private:
         p.kind.reserve(n);
         p.id.reserve(n);
         p.group.reserve(n);
+        p.normal_x.reserve(n);
+        p.normal_y.reserve(n);
+        p.normal_z.reserve(n);
         std::uint64_t next_id = 0;
         boundary.sample(grid, bcount, p, next_id);
         fluid.sample(grid, regions, fcols, p, next_id);
@@ -195,7 +199,7 @@ private:
     int n0_ = 2;
     std::vector<double> extent_;
     std::vector<std::string> fluid_boxes_, fluid_depths_;
-    double clearance_ = 1.0;
+    double clearance_ = 0.5;
     std::string walls_;
     double wall_top_ = 0;
 };

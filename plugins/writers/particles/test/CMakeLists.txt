@@ -32,7 +32,8 @@ set_tests_properties(particles_pv_sample_model PROPERTIES FIXTURES_SETUP particl
 if(PVPYTHON_EXECUTABLE)
   # 30 x 20 columns x 2 layers = 1200 boundary, 10 x 20 x 5 = 1000 fluid.
   add_test(NAME particles_pvpython_point_count
-           COMMAND ${PVPYTHON_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/pv_point_count.py ${_pv_file}.xmf 2200 1200 1000)
+           COMMAND ${PVPYTHON_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/pv_point_count.py ${_pv_file}.xmf 2200 1200 1000
+                   --normals)
 else()
   message(WARNING "pvpython not found: particles_pvpython_point_count will fail; install ParaView (tools/setup --deps)")
   add_test(NAME particles_pvpython_point_count

@@ -153,7 +153,8 @@ inline std::size_t count_kind(const cmd::ParticleData& p, std::uint8_t kind) {
 
 // The paper's rule evaluated directly, point by point, with the
 // neighbourhood clipped to the grid: the heights of every boundary particle
-// of column (i, j), from the top.
+// of column (i, j), from the top. Heights are surfaces (particle schema 2):
+// the top particle stands d0/2 below Z = z + h.
 inline std::vector<std::vector<double>> brute_force_boundary(const cmd::GridLayer& z, const cmd::GridLayer& h,
                                                              double d0, int n0) {
     const auto nx = static_cast<long>(z.spec.nx), ny = static_cast<long>(z.spec.ny);
@@ -170,9 +171,65 @@ inline std::vector<std::vector<double>> brute_force_boundary(const cmd::GridLaye
                     if (ii >= 0 && jj >= 0 && ii < nx && jj < ny) m = std::min(m, Z(ii, jj));
             const long A = static_cast<long>(std::floor((Z(i, j) - m) / d0 + 0.5)) + (n0 - 1);
             for (long a = 0; a <= A; ++a)
-                out[static_cast<std::size_t>(j * nx + i)].push_back(Z(i, j) - static_cast<double>(a) * d0);
+                out[static_cast<std::size_t>(j * nx + i)].push_back(Z(i, j) - (static_cast<double>(a) + 0.5) * d0);
         }
     return out;
+}
+
+// The normal of a boundary particle at p, by brute force over the whole
+// solid: every column's box (its d0 x d0 cell, from its top Z upwards) is
+// the closure of the fluid side above it, and beyond the model's edge the
+// outward strips and corner quadrants of the edge columns, from `beyond(i,
+// j)` upwards. The vector to the nearest point of all of them; among points
+// equally near (within 1e-6 d0) the one with the largest z component, then
+// the smallest x, then the smallest y component.
+struct Vec3 {
+    double x = 0, y = 0, z = 0;
+};
+template <class Top, class Beyond>
+Vec3 brute_force_normal(const cmd::GridSpec& s, Top top, Beyond beyond, double px, double py, double pz) {
+    const double d0 = s.dx, eps = 1e-6 * d0, inf = INFINITY;
+    struct Box {
+        double x0, x1, y0, y1, z0;
+    };
+    std::vector<Box> boxes;
+    for (std::size_t j = 0; j < s.ny; ++j)
+        for (std::size_t i = 0; i < s.nx; ++i) {
+            const double x0 = s.x0 + static_cast<double>(i) * d0, y0 = s.y0 + static_cast<double>(j) * d0;
+            boxes.push_back({x0, x0 + d0, y0, y0 + d0, top(i, j)});
+            // Beyond the edge: the cell's extension outwards on each side it touches.
+            const bool w = i == 0, e = i + 1 == s.nx, so = j == 0, no = j + 1 == s.ny;
+            const double b = beyond(i, j);
+            const double xs[3][2] = {{-inf, x0}, {x0, x0 + d0}, {x0 + d0, inf}};
+            const double ys[3][2] = {{-inf, y0}, {y0, y0 + d0}, {y0 + d0, inf}};
+            for (int a = 0; a < 3; ++a)
+                for (int c = 0; c < 3; ++c) {
+                    if (a == 1 && c == 1) continue;
+                    if ((a == 0 && !w) || (a == 2 && !e) || (c == 0 && !so) || (c == 2 && !no)) continue;
+                    boxes.push_back({xs[a][0], xs[a][1], ys[c][0], ys[c][1], b});
+                }
+        }
+    std::vector<std::pair<double, Vec3>> all;
+    double best = inf;
+    for (const Box& b : boxes) {
+        Vec3 v{std::clamp(px, b.x0, b.x1) - px, std::clamp(py, b.y0, b.y1) - py, std::max(pz, b.z0) - pz};
+        const double d = std::sqrt(v.x * v.x + v.y * v.y + v.z * v.z);
+        all.push_back({d, v});
+        best = std::min(best, d);
+    }
+    Vec3 pick;
+    bool have = false;
+    for (const auto& [d, v] : all) {
+        if (d > best + eps) continue;
+        bool better = !have;
+        if (have) {
+            if (std::abs(v.z - pick.z) > eps) better = v.z > pick.z;
+            else if (std::abs(v.x - pick.x) > eps) better = v.x < pick.x;
+            else better = v.y < pick.y - eps;
+        }
+        if (better) pick = v, have = true;
+    }
+    return pick;
 }
 
 }  // namespace pt

@@ -11,9 +11,12 @@ legacy XDMFReader. For every reader (and every time step of a series):
 - how many points are boundary (kind 1) and fluid (kind 0); ids unique.
 
 With --steps K the file must be a time series of K steps at increasing times,
-and the first and last steps must differ (each step is its own file).
+and the first and last steps must differ (each step is its own file). With
+--normals the point array `normal` (the boundary normals of particle schema
+2, a 3-component vector ParaView can draw with the Glyph filter) must be
+there: zero on fluid points, non-zero on boundary points.
 
-    pvpython pv_point_count.py FILE.xmf TOTAL BOUNDARY FLUID [--steps K] [--solver-fields]
+    pvpython pv_point_count.py FILE.xmf TOTAL BOUNDARY FLUID [--steps K] [--solver-fields] [--normals]
 """
 import os
 import sys
@@ -66,6 +69,14 @@ def check_step(what, data, total, boundary, fluid, names):
         fail("%s: kind counts: %d boundary, %d fluid; expected %d and %d" % (what, nb, nf, boundary, fluid))
     if len(np.unique(vtk_to_numpy(pd.GetArray("id")))) != total:
         fail("%s: ids are not unique" % what)
+    if "normal" in names:
+        a = pd.GetArray("normal")
+        if a.GetNumberOfComponents() != 3:
+            fail("%s: point array 'normal' has %d components, expected 3" % (what, a.GetNumberOfComponents()))
+        nrm = np.linalg.norm(vtk_to_numpy(a), axis=1)
+        if np.any(nrm[kind == 0] != 0) or np.any(nrm[kind == 1] <= 0):
+            fail("%s: normals: %d fluid points with one, %d boundary points without" %
+                 (what, int((nrm[kind == 0] != 0).sum()), int((nrm[kind == 1] <= 0).sum())))
     moving = pd.GetArray("velocity")
     return vtk_to_numpy(moving if moving is not None else data.GetPoints().GetData()).copy()
 
@@ -96,12 +107,15 @@ def main():
     if "--solver-fields" in args:
         args.remove("--solver-fields")
         names += ["velocity", "density", "pressure"]
+    if "--normals" in args:
+        args.remove("--normals")
+        names += ["normal"]
     if "--steps" in args:
         i = args.index("--steps")
         steps = int(args[i + 1])
         del args[i:i + 2]
     if len(args) != 4:
-        fail("usage: pv_point_count.py FILE.xmf TOTAL BOUNDARY FLUID [--steps K] [--solver-fields]")
+        fail("usage: pv_point_count.py FILE.xmf TOTAL BOUNDARY FLUID [--steps K] [--solver-fields] [--normals]")
     # The Xdmf3 readers resolve the HDF5 names against the .xmf's folder only
     # when the path has one.
     path = os.path.abspath(args[0])

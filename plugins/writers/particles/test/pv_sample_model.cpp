@@ -1,7 +1,8 @@
 // Writes a small particle city model with a count known by hand, for the
 // ParaView test (pv_point_count.py): flat ground at z = 0, 30 x 20 columns
-// at d0 = 1 m, n0 = 2 (1200 boundary particles), water up to z = 5 over
-// x in [0, 10): levels 5, 4, 3, 2, 1 in 10 x 20 columns (1000 fluid).
+// at d0 = 1 m, n0 = 2 (1200 boundary particles, normals (0, 0, 0.5) and
+// (0, 0, 1.5)), water up to z = 5 over x in [0, 10): levels 4.5, 3.5, 2.5,
+// 1.5, 0.5 in 10 x 20 columns (1000 fluid).
 #include <iostream>
 
 #include "cmdhub/dataset.hpp"

@@ -34,7 +34,8 @@ TEST(BoundaryParticleSampler, RejectsBadParameters) {
     EXPECT_THROW(BoundaryParticleSampler(0.0, 2), cmd::OptionError);
     EXPECT_THROW(BoundaryParticleSampler(NAN, 2), cmd::OptionError);
     EXPECT_THROW(BoundaryParticleSampler(1.0, 0), cmd::OptionError);
-    EXPECT_THROW(FluidParticleSampler(1.0, 0.4), cmd::OptionError);
+    EXPECT_THROW(FluidParticleSampler(1.0, -0.1), cmd::OptionError);
+    EXPECT_NO_THROW(FluidParticleSampler(1.0, 0.0));  // clearance from the surface (schema 2): 0 allowed
 }
 
 TEST(ParticlesResample, BilinearReproducesALinearField) {

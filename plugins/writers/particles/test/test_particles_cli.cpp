@@ -53,8 +53,9 @@ fs::path town_cmd() {
 TEST(ParticlesCli, ConvertsAndReports) {
     const fs::path in = town_cmd(), out = pt::scratch("cli_city.h5"), rep = pt::scratch("cli_report.json");
     fs::remove(out);
-    // Two regions: x in [5000, 5010) up to z = 4 (levels 4, 3, 2: 3 per column,
-    // 10 x 30 columns) and x in [5010, 5015) 2 m deep (levels 3, 2: 2 per column).
+    // Two regions: x in [5000, 5010) up to z = 4 (levels 3.5, 2.5, 1.5: 3 per
+    // column, 10 x 30 columns) and x in [5010, 5015) 2 m deep (levels 2.5, 1.5:
+    // 2 per column).
     auto r = sh(cmdconvert() + " --from cmd --to particles --input " + in.string() + " --output " + out.string() +
                 " --particles.d0 1 --particles.n0 2 --particles.fluid-box 5000,7000,5010,7030,4" +
                 " --particles.fluid-depth 5010,7000,5015,7030,2 --report " + rep.string());
@@ -73,8 +74,9 @@ TEST(ParticlesCli, ConvertsAndReports) {
     EXPECT_EQ(p.at("boundary").get<std::size_t>(), boundary);
     EXPECT_EQ(p.at("fluid").get<std::size_t>(), 10u * 30u * 3u + 5u * 30u * 2u);
     EXPECT_EQ(p.at("fluid_regions").size(), 2u);
-    EXPECT_DOUBLE_EQ(p.at("bounds").at("zmax").get<double>(), 7.0);
-    EXPECT_DOUBLE_EQ(p.at("bounds").at("zmin").get<double>(), 0.0);
+    // Roof surface 7, ground surface 1: particles from 6.5 down to -0.5.
+    EXPECT_DOUBLE_EQ(p.at("bounds").at("zmax").get<double>(), 6.5);
+    EXPECT_DOUBLE_EQ(p.at("bounds").at("zmin").get<double>(), -0.5);
     EXPECT_GT(p.at("peak_memory_bytes").get<std::size_t>(), 0u);
 
     cmd::ParticleAttributes a;
@@ -94,7 +96,7 @@ TEST(ParticlesCli, BadOptionsGiveOneLineAndNoOutput) {
         {"--particles.n0 0", "n0"},
         {"--particles.extent 1,2,3", "four numbers"},
         {"--particles.fluid-box 0,0,1,1,5", "holds no particle column"},
-        {"--particles.fluid-clearance 0.1 --particles.fluid-box 5000,7000,5010,7030,4", "at least 0.5"},
+        {"--particles.fluid-clearance -1 --particles.fluid-box 5000,7000,5010,7030,4", "at least 0"},
         {"--particles.thickness 2", "valid options"},
     };
     for (const auto& [args, message] : cases) {

@@ -75,11 +75,12 @@ TEST(ParticlesDmEndToEnd, SheetToParticleModel) {
         tall += want[k].size() > 2;
         ASSERT_EQ(bc.z[k].size(), want[k].size()) << "column " << k;
         for (std::size_t q = 0; q < want[k].size(); ++q) EXPECT_NEAR(bc.z[k][q], want[k][q], 1e-9);
-        // Fluid: column centres x < 40, levels 4.5, 3.5, ... at least 1 m over Z.
+        // Fluid: column centres x < 40, levels 4.0, 3.0, ... (the water surface
+        // 4.5 less d0/2) whose centres are at least d0/2 over Z.
         const double x = z.spec.xc(k % z.spec.nx);
         const double Z = static_cast<double>(z.values[k]) + static_cast<double>(h.values[k]);
         std::vector<double> levels;
-        for (double s = 4.5; x < 40 && s >= Z + 1.0 - 1e-9; s -= 1.0) levels.push_back(s);
+        for (double s = 4.0; x < 40 && s >= Z + 0.5 - 1e-9; s -= 1.0) levels.push_back(s);
         n_fluid += levels.size();
         ASSERT_EQ(fc.z[k].size(), levels.size()) << "column " << k;
         for (std::size_t q = 0; q < levels.size(); ++q) EXPECT_NEAR(fc.z[k][q], levels[q], 1e-9);

@@ -1,7 +1,9 @@
 // The particles writer as cmdconvert runs it: loaded through the registry,
 // writing a real HDF5 particle file that is read back. Expected values come
 // from the paper's rule evaluated by brute force (particle_test_support.hpp)
-// or from counts worked out by hand for simple cities.
+// or from counts worked out by hand for simple cities. Heights are surfaces
+// (particle schema 2): a column's top boundary particle stands d0/2 below its
+// Z = z + h, a fluid region's top particle d0/2 below its water surface.
 #include <cmath>
 #include <random>
 #include <set>
@@ -76,7 +78,7 @@ TEST(ParticlesWriter, FlatGroundGivesExactlyN0Layers) {
             auto cols = pt::by_column(run.p, cmd::kBoundary, z.spec);
             for (std::size_t k = 0; k < z.spec.size(); ++k) {
                 ASSERT_EQ(cols.z[k].size(), static_cast<std::size_t>(n0));
-                for (int a = 0; a < n0; ++a) EXPECT_NEAR(cols.z[k][a], z0 - a * d0, kTol);
+                for (int a = 0; a < n0; ++a) EXPECT_NEAR(cols.z[k][a], z0 - (a + 0.5) * d0, kTol);
             }
             std::set<std::uint64_t> ids(run.p.id.begin(), run.p.id.end());
             EXPECT_EQ(ids.size(), run.p.size()) << "ids must be unique";
@@ -107,19 +109,21 @@ TEST(ParticlesWriter, BoxBuildingWallsAreN0Thick) {
                 const bool wall = in && std::min(di, dj) < n0;
                 std::vector<double> want;
                 if (!in) {
-                    for (int a = 0; a < n0; ++a) want.push_back(z0 - a);
+                    for (int a = 0; a < n0; ++a) want.push_back(z0 - a - 0.5);
                 } else if (wall) {
-                    // Roof at z0 + H down to z0 - (n0 - 1): H + n0 particles.
-                    for (int a = 0; a < static_cast<int>(H) + n0; ++a) want.push_back(z0 + H - a);
+                    // Roof surface at z0 + H, particles from d0/2 below it down to
+                    // the ground's lowest layer z0 - (n0 - 1/2): H + n0 particles.
+                    for (int a = 0; a < static_cast<int>(H) + n0; ++a) want.push_back(z0 + H - a - 0.5);
                     ++wall_columns;
                 } else {
-                    for (int a = 0; a < n0; ++a) want.push_back(z0 + H - a);
+                    for (int a = 0; a < n0; ++a) want.push_back(z0 + H - a - 0.5);
                 }
                 expect_column(got, want, "n0 " + std::to_string(n0) + " (" + std::to_string(i) + "," +
                                              std::to_string(j) + ")");
-                // Building particles above ground carry the building id, the rest ground.
+                // Building particles above the ground surface carry the building
+                // id (H of them in a wall column), the rest are ground.
                 for (std::size_t a = 0; a < got.size(); ++a)
-                    EXPECT_EQ(cols.group[j * 40 + i][a], in && got[a] > z0 - 0.5 ? 42 : 0);
+                    EXPECT_EQ(cols.group[j * 40 + i][a], in && got[a] > z0 ? 42 : 0);
             }
         // The wall ring: footprint minus its interior shrunk by n0 on each side.
         const std::size_t ring = 15 * 12 - (15 - 2 * n0) * (12 - 2 * n0);
@@ -130,7 +134,7 @@ TEST(ParticlesWriter, BoxBuildingWallsAreN0Thick) {
         for (std::size_t q = 0; q < run.p.size(); ++q) {
             const double x = run.p.x[q], y = run.p.y[q];
             const bool interior = x > bi0 + n0 && x < bi1 - n0 && y > bj0 + n0 && y < bj1 - n0;
-            if (interior) EXPECT_GT(run.p.z[q], z0 + H - n0 + 0.5) << x << "," << y;
+            if (interior) EXPECT_GT(run.p.z[q], z0 + H - n0) << x << "," << y;
         }
     }
 }
@@ -150,8 +154,9 @@ TEST(ParticlesWriter, NeighbourhoodIsClippedAtTheModelEdge) {
 }
 
 TEST(ParticlesWriter, FluidBoxFillsLatticeUpToTheSurface) {
-    // Flat ground at 2 m, d0 = 1, surface 7.5: levels 7.5, 6.5, 5.5, 4.5, 3.5
-    // (3.0 is the ground plus the clearance of 1 d0): 5 per column.
+    // Flat ground at 2 m, d0 = 1, water surface 7.5: levels 7.0, 6.0, 5.0,
+    // 4.0, 3.0 (the top d0/2 below the surface; 2.0 is below the ground plus
+    // the clearance of d0/2): 5 per column, a depth of 5 m for the 5.5 asked.
     cmd::GridLayer z("elevation", pt::spec(30, 20, 1.0), 2.0f), h("building_height", z.spec, 0.0f);
     auto run = pt::run_writer(pt::city(z, h), {{"d0", "1"}, {"fluid-box", "5,5,15,10,7.5"}}, "fluid.h5");
     auto fl = pt::by_column(run.p, cmd::kFluid, z.spec);
@@ -164,7 +169,7 @@ TEST(ParticlesWriter, FluidBoxFillsLatticeUpToTheSurface) {
                 EXPECT_TRUE(fl.at(i, j).empty());
                 continue;
             }
-            expect_column(fl.at(i, j), {7.5, 6.5, 5.5, 4.5, 3.5}, "fluid column");
+            expect_column(fl.at(i, j), {7.0, 6.0, 5.0, 4.0, 3.0}, "fluid column");
             for (auto g : fl.group[j * 30 + i]) EXPECT_EQ(g, 1);
             n += 5;
         }
@@ -177,15 +182,30 @@ TEST(ParticlesWriter, FluidBoxFillsLatticeUpToTheSurface) {
 
 TEST(ParticlesWriter, FluidClearanceIsConfigurable) {
     cmd::GridLayer z("elevation", pt::spec(10, 10, 1.0), 0.0f), h("building_height", z.spec, 0.0f);
-    // Clearance 2 d0: levels 6, 5, 4, 3, 2 over ground 0.
+    // Water surface 6 over ground 0: the default clearance (d0/2 from the
+    // ground surface) gives 6 layers, 5.5 .. 0.5, the lowest resting on the
+    // ground; clearance 2 d0: centres at least 2 m up, 5.5 .. 2.5.
+    auto dflt = pt::run_writer(pt::city(z, h), {{"d0", "1"}, {"fluid-box", "0,0,10,10,6"}}, "clear0.h5");
+    auto fd = pt::by_column(dflt.p, cmd::kFluid, z.spec);
+    for (std::size_t k = 0; k < 100; ++k) expect_column(fd.z[k], {5.5, 4.5, 3.5, 2.5, 1.5, 0.5}, "clearance 1/2");
     auto run = pt::run_writer(pt::city(z, h), {{"d0", "1"}, {"fluid-box", "0,0,10,10,6"}, {"fluid-clearance", "2"}},
                               "clear.h5");
     auto fl = pt::by_column(run.p, cmd::kFluid, z.spec);
-    for (std::size_t k = 0; k < 100; ++k) expect_column(fl.z[k], {6, 5, 4, 3, 2}, "clearance 2");
+    for (std::size_t k = 0; k < 100; ++k) expect_column(fl.z[k], {5.5, 4.5, 3.5, 2.5}, "clearance 2");
+    // A depth that is not a whole number of d0, 5.7 m: rounded down to 5
+    // layers by default (the lowest 1.2 m up), to the nearest, 6, with
+    // clearance 0 (the lowest centre 0.2 m up, its cube 0.3 m into the ground).
+    auto down = pt::run_writer(pt::city(z, h), {{"d0", "1"}, {"fluid-box", "0,0,10,10,5.7"}}, "clear57.h5");
+    auto fdn = pt::by_column(down.p, cmd::kFluid, z.spec);
+    for (std::size_t k = 0; k < 100; ++k) expect_column(fdn.z[k], {5.2, 4.2, 3.2, 2.2, 1.2}, "5.7 m, clearance 1/2");
+    auto nearest = pt::run_writer(pt::city(z, h), {{"d0", "1"}, {"fluid-box", "0,0,10,10,5.7"}, {"fluid-clearance", "0"}},
+                                  "clear57n.h5");
+    auto fn = pt::by_column(nearest.p, cmd::kFluid, z.spec);
+    for (std::size_t k = 0; k < 100; ++k) expect_column(fn.z[k], {5.2, 4.2, 3.2, 2.2, 1.2, 0.2}, "5.7 m, clearance 0");
 }
 
 TEST(ParticlesWriter, FluidDepthFollowsTheGround) {
-    // Ground rises 0.3 m per column; depth 3 m: levels z + 3, z + 2, z + 1.
+    // Ground rises 0.3 m per column; depth 3 m: levels z + 2.5, z + 1.5, z + 0.5.
     cmd::GridLayer z("elevation", pt::spec(12, 8, 1.0)), h("building_height", z.spec, 0.0f);
     for (std::size_t j = 0; j < 8; ++j)
         for (std::size_t i = 0; i < 12; ++i) z.at(i, j) = 0.3f * static_cast<float>(i);
@@ -195,7 +215,7 @@ TEST(ParticlesWriter, FluidDepthFollowsTheGround) {
         for (std::size_t i = 0; i < 12; ++i) {
             const double g = static_cast<double>(z.at(i, j));
             if (i < 6)
-                expect_column(fl.at(i, j), {g + 3, g + 2, g + 1}, "depth column");
+                expect_column(fl.at(i, j), {g + 2.5, g + 1.5, g + 0.5}, "depth column");
             else
                 EXPECT_TRUE(fl.at(i, j).empty());
         }
@@ -218,7 +238,7 @@ TEST(ParticlesWriter, SideWallsCloseTheGivenSides) {
             const bool building = !wall && i < 3 && j >= 4 && j < 6;
             const double top = wall ? 9.5 : building ? 7.0 : 2.0;
             ASSERT_FALSE(bc.at(i, j).empty());
-            EXPECT_NEAR(bc.at(i, j).front(), top, kTol) << i << "," << j;
+            EXPECT_NEAR(bc.at(i, j).front(), top - 0.5, kTol) << i << "," << j;
             if (wall) EXPECT_TRUE(fl.at(i, j).empty()) << i << "," << j;
             if (!wall && !building && i < 10) EXPECT_EQ(fl.at(i, j).size(), 5u) << i << "," << j;
         }
@@ -235,9 +255,9 @@ TEST(ParticlesWriter, SideWallsCloseTheGivenSides) {
                                {{"d0", "1"}, {"fluid-box", "0,0,10,12,7.5"}, {"walls", "y+"}, {"wall-top", "20"}},
                                "walls20.h5");
     auto hb = pt::by_column(high.p, cmd::kBoundary, c.z.spec);
-    EXPECT_NEAR(hb.at(5, 11).front(), 20.0, kTol);
-    EXPECT_NEAR(hb.at(5, 9).front(), 2.0, kTol);
-    EXPECT_NEAR(hb.at(0, 5).front(), 7.0, kTol);  // x- not walled: the building stands
+    EXPECT_NEAR(hb.at(5, 11).front(), 19.5, kTol);
+    EXPECT_NEAR(hb.at(5, 9).front(), 1.5, kTol);
+    EXPECT_NEAR(hb.at(0, 5).front(), 6.5, kTol);  // x- not walled: the building stands
     // Bad sides, and walls thicker than half the model, name the option.
     cmd::GridLayer sz("elevation", pt::spec(4, 12, 1.0), 0.0f), sh("building_height", sz.spec, 0.0f);
     const std::vector<std::tuple<cmd::Dataset, std::string, std::string>> bad = {
@@ -253,7 +273,7 @@ TEST(ParticlesWriter, SideWallsCloseTheGivenSides) {
 
 TEST(ParticlesWriter, FluidNeverInsideABuilding) {
     // Building of height 4 on ground 2 (roof 6) under water up to 7.5: over
-    // the roof only the level 7.5 is at least d0 above it.
+    // the roof only the level 7.0 is at least d0/2 above it.
     BoxCity c(20, 20, 1.0, 2.0f, 5, 10, 5, 10, 4.0f);
     auto run = pt::run_writer(pt::city(c.z, c.h), {{"d0", "1"}, {"fluid-box", "0,0,20,20,7.5"}}, "roof.h5");
     auto fl = pt::by_column(run.p, cmd::kFluid, c.z.spec);
@@ -261,9 +281,9 @@ TEST(ParticlesWriter, FluidNeverInsideABuilding) {
         for (std::size_t i = 0; i < 20; ++i) {
             const bool in = i >= 5 && i < 10 && j >= 5 && j < 10;
             if (in)
-                expect_column(fl.at(i, j), {7.5}, "over the roof");
+                expect_column(fl.at(i, j), {7.0}, "over the roof");
             else
-                expect_column(fl.at(i, j), {7.5, 6.5, 5.5, 4.5, 3.5}, "over the ground");
+                expect_column(fl.at(i, j), {7.0, 6.0, 5.0, 4.0, 3.0}, "over the ground");
         }
     // Water below the roof: no fluid over the building at all.
     auto low = pt::run_writer(pt::city(c.z, c.h), {{"d0", "1"}, {"fluid-box", "0,0,20,20,6.5"}}, "roof2.h5");
@@ -283,10 +303,10 @@ TEST(ParticlesWriter, SeveralRegionsFirstOneWins) {
     for (std::size_t j = 0; j < 10; ++j)
         for (std::size_t i = 0; i < 20; ++i) {
             if (i < 10) {
-                expect_column(fl.at(i, j), {3, 2, 1}, "region 1");
+                expect_column(fl.at(i, j), {2.5, 1.5, 0.5}, "region 1");
                 for (auto g : fl.group[j * 20 + i]) EXPECT_EQ(g, 1);
             } else {
-                expect_column(fl.at(i, j), {2, 1}, "region 2");
+                expect_column(fl.at(i, j), {1.5, 0.5}, "region 2");
                 for (auto g : fl.group[j * 20 + i]) EXPECT_EQ(g, 2);
             }
         }
@@ -330,7 +350,7 @@ TEST(ParticlesWriter, NoFluidNearBoundaryAndNoLeakPath) {
                 if (water.empty()) continue;
                 const auto& own = bc.at(i, j);
                 ASSERT_FALSE(own.empty());
-                const double floor_z = own.front();  // the fluid column's surface Z
+                const double floor_z = own.front();  // the fluid column's top boundary particle, Z - d0/2
                 EXPECT_GE(water.back() - floor_z, d0 - kTol);
                 for (long dj = -n0; dj <= n0; ++dj)
                     for (long di = -n0; di <= n0; ++di) {
@@ -364,7 +384,7 @@ TEST(ParticlesWriter, CoarseGridsAreResampledToD0) {
     auto cols = pt::by_column(run.p, cmd::kBoundary, pt::spec(40, 24, 1.0));
     EXPECT_EQ(cols.misplaced, 0u);
     EXPECT_EQ(cols.at(10, 8).size(), 8u);
-    EXPECT_NEAR(cols.at(10, 8).front(), 7.0, kTol);
+    EXPECT_NEAR(cols.at(10, 8).front(), 6.5, kTol);
     EXPECT_EQ(cols.at(9, 8).size(), 2u);
     EXPECT_EQ(cols.group[8 * 40 + 10].front(), 5);
 }
@@ -383,8 +403,8 @@ TEST(ParticlesWriter, ExtentCropsTheModel) {
     EXPECT_DOUBLE_EQ(b["xmin"].get<double>(), 1005.5);
     EXPECT_DOUBLE_EQ(b["xmax"].get<double>(), 1014.5);
     EXPECT_DOUBLE_EQ(b["ymin"].get<double>(), 2002.5);
-    EXPECT_DOUBLE_EQ(b["zmin"].get<double>(), -1.0);
-    EXPECT_DOUBLE_EQ(b["zmax"].get<double>(), 0.0);
+    EXPECT_DOUBLE_EQ(b["zmin"].get<double>(), -1.5);
+    EXPECT_DOUBLE_EQ(b["zmax"].get<double>(), -0.5);
 }
 
 TEST(ParticlesWriter, FileAttributesAndReport) {
@@ -401,7 +421,7 @@ TEST(ParticlesWriter, FileAttributesAndReport) {
     const auto& r = run.report["particles"];
     EXPECT_EQ(r["boundary"].get<std::size_t>(), pt::count_kind(run.p, cmd::kBoundary));
     EXPECT_EQ(r["fluid"].get<std::size_t>(), pt::count_kind(run.p, cmd::kFluid));
-    // 4 x 4 columns, levels 3, 2.5, 2, 1.5 (>= ground 1 + clearance 0.5).
+    // 4 x 4 columns, levels 2.75, 2.25, 1.75, 1.25 (>= ground 1 + clearance 0.25).
     EXPECT_EQ(r["fluid"].get<std::size_t>(), 16u * 4u);
     EXPECT_GT(r["peak_memory_bytes"].get<std::size_t>(), 0u);
     EXPECT_GE(r["seconds"].get<double>(), 0.0);
@@ -453,7 +473,7 @@ TEST(ParticlesWriter, BadInputFailsWithoutOutput) {
         {"fluid box far outside", &good, {{"fluid-box", "1e300,1e300,2e300,2e300,3"}}, "holds no particle column"},
         {"fluid below ground", &good, {{"fluid-box", "0,0,5,5,0.5"}}, "makes no fluid particle"},
         {"negative depth", &good, {{"fluid-depth", "0,0,5,5,-2"}}, "depth must be positive"},
-        {"clearance too small", &good, {{"fluid-clearance", "0.2"}, {"fluid-box", "0,0,5,5,3"}}, "at least 0.5"},
+        {"clearance negative", &good, {{"fluid-clearance", "-0.1"}, {"fluid-box", "0,0,5,5,3"}}, "at least 0"},
     };
     for (const auto& c : cases) {
         const auto out = pt::scratch(std::string("bad_") + std::to_string(&c - cases) + ".h5");
@@ -463,5 +483,195 @@ TEST(ParticlesWriter, BadInputFailsWithoutOutput) {
         EXPECT_EQ(msg.find('\n'), std::string::npos) << c.name << ": one line";
         EXPECT_FALSE(std::filesystem::exists(out)) << c.name;
         EXPECT_FALSE(std::filesystem::exists(out.string() + ".xmf")) << c.name;
+    }
+}
+
+// ------------------------------------------------------------------ normals
+
+namespace {
+
+// The normal written for every boundary particle of a run, against the brute
+// force (particle_test_support.hpp) on the grids; fluid particles have none.
+// `beyond` is the top of the solid beyond the model's edge next to edge
+// column (i, j).
+template <class Beyond>
+void expect_normals_match_brute_force(const pt::Run& run, const cmd::GridLayer& z, const cmd::GridLayer& h,
+                                      Beyond beyond, const std::string& what) {
+    const cmd::GridSpec& s = z.spec;
+    auto top = [&](std::size_t i, std::size_t j) {
+        return static_cast<double>(z.at(i, j)) + static_cast<double>(h.at(i, j));
+    };
+    ASSERT_TRUE(run.p.has_normals()) << what;
+    ASSERT_EQ(run.p.normal_x.size(), run.p.size()) << what;
+    std::size_t checked = 0;
+    for (std::size_t q = 0; q < run.p.size(); ++q) {
+        const double gx = run.p.normal_x[q], gy = run.p.normal_y[q], gz = run.p.normal_z[q];
+        if (run.p.kind[q] == cmd::kFluid) {
+            ASSERT_EQ(gx, 0.0) << what;
+            ASSERT_EQ(gy, 0.0) << what;
+            ASSERT_EQ(gz, 0.0) << what;
+            continue;
+        }
+        const pt::Vec3 want = pt::brute_force_normal(s, top, beyond, run.p.x[q], run.p.y[q], run.p.z[q]);
+        // float32 on disk
+        const double tol = 1e-6 * (1 + std::abs(want.x) + std::abs(want.y) + std::abs(want.z));
+        ASSERT_NEAR(gx, want.x, tol) << what << " particle " << q << " at (" << run.p.x[q] << ", " << run.p.y[q]
+                                     << ", " << run.p.z[q] << ")";
+        ASSERT_NEAR(gy, want.y, tol) << what << " particle " << q;
+        ASSERT_NEAR(gz, want.z, tol) << what << " particle " << q;
+        ++checked;
+    }
+    EXPECT_EQ(checked, pt::count_kind(run.p, cmd::kBoundary)) << what;
+}
+
+// The normals of the particles of column (i, j) of a d0 = 1 lattice from
+// (0, 0), from the top.
+std::vector<pt::Vec3> column_normals(const pt::Run& run, std::size_t i, std::size_t j) {
+    std::vector<std::pair<double, pt::Vec3>> v;
+    for (std::size_t q = 0; q < run.p.size(); ++q)
+        if (run.p.kind[q] == cmd::kBoundary && std::abs(run.p.x[q] - (i + 0.5)) < 1e-9 &&
+            std::abs(run.p.y[q] - (j + 0.5)) < 1e-9)
+            v.push_back({run.p.z[q], {run.p.normal_x[q], run.p.normal_y[q], run.p.normal_z[q]}});
+    std::sort(v.begin(), v.end(), [](auto& a, auto& b) { return a.first > b.first; });
+    std::vector<pt::Vec3> out;
+    for (auto& [z, n] : v) out.push_back(n);
+    return out;
+}
+
+void expect_vec(const pt::Vec3& got, double x, double y, double z, const std::string& where) {
+    EXPECT_NEAR(got.x, x, 1e-6) << where;
+    EXPECT_NEAR(got.y, y, 1e-6) << where;
+    EXPECT_NEAR(got.z, z, 1e-6) << where;
+}
+
+}  // namespace
+
+// Random grids with buildings (strips of one column included): every normal
+// equals the brute-force nearest point of the fluid side over the whole
+// solid, the model's edge columns continuing outwards.
+TEST(ParticlesWriterNormals, RandomGridsMatchBruteForce) {
+    std::mt19937 rng(16);
+    std::uniform_real_distribution<float> ground(0.0f, 4.0f), height(0.0f, 9.0f), coin(0.0f, 1.0f);
+    const double spacings[] = {0.5, 1.0, 2.0};
+    for (int trial = 0; trial < 9; ++trial) {
+        const std::size_t nx = 1 + rng() % 15, ny = 1 + rng() % 13;
+        const double d0 = spacings[trial % 3];
+        const int n0 = 1 + trial % 3;
+        cmd::GridLayer z("elevation", pt::spec(nx, ny, d0, -20.0, 35.0));
+        cmd::GridLayer h("building_height", z.spec, 0.0f);
+        for (auto& v : z.values) v = ground(rng);
+        // Some heights on whole d0 (exact ties between faces), some not.
+        for (auto& v : h.values) v = coin(rng) < 0.3f ? (coin(rng) < 0.5f ? std::round(height(rng)) : height(rng)) : 0.0f;
+        auto run = pt::run_writer(pt::city(z, h),
+                                  {{"d0", std::to_string(d0)}, {"n0", std::to_string(n0)},
+                                   {"fluid-box", "-20,35,-10,45,12"}},
+                                  "normals_random.h5");
+        auto beyond = [&](std::size_t i, std::size_t j) {
+            return static_cast<double>(z.at(i, j)) + static_cast<double>(h.at(i, j));
+        };
+        expect_normals_match_brute_force(run, z, h, beyond, "trial " + std::to_string(trial));
+    }
+}
+
+// Hand cases at d0 = 1, n0 = 2.
+TEST(ParticlesWriterNormals, FlatGroundPointsUp) {
+    cmd::GridLayer z("elevation", pt::spec(6, 5, 1.0), 3.0f), h("building_height", z.spec, 0.0f);
+    auto run = pt::run_writer(pt::city(z, h), {{"d0", "1"}, {"n0", "3"}}, "normals_flat.h5");
+    for (std::size_t j = 0; j < 5; ++j)
+        for (std::size_t i = 0; i < 6; ++i) {
+            const auto n = column_normals(run, i, j);
+            ASSERT_EQ(n.size(), 3u);
+            // Layer a: (0, 0, (a + 1/2) d0), also at the model's edge (not sideways).
+            for (int a = 0; a < 3; ++a) expect_vec(n[a], 0, 0, a + 0.5, "flat layer " + std::to_string(a));
+        }
+}
+
+// A box building 4 m high (columns [3, 9) x [2, 8)) on ground 0: the roof
+// points up, a wall horizontally to its nearer face, a wall particle below the
+// ground surface to the edge at the wall's foot; the street beside points up.
+TEST(ParticlesWriterNormals, BoxBuilding) {
+    BoxCity c(12, 10, 1.0, 0.0f, 3, 9, 2, 8, 4.0f);
+    auto run = pt::run_writer(pt::city(c.z, c.h, &c.id), {{"d0", "1"}, {"n0", "2"}}, "normals_box.h5");
+    // West wall column i = 3, j = 5: particles 3.5 .. -1.5 (roof 4, ground's lowest layer -1.5).
+    const auto w = column_normals(run, 3, 5);
+    ASSERT_EQ(w.size(), 6u);
+    expect_vec(w[0], 0, 0, 0.5, "roof particle of the wall (tie with the face: up)");
+    expect_vec(w[1], -0.5, 0, 0, "wall at 2.5");
+    expect_vec(w[2], -0.5, 0, 0, "wall at 1.5");
+    expect_vec(w[3], -0.5, 0, 0, "wall at 0.5");
+    expect_vec(w[4], -0.5, 0, 0.5, "below the ground surface: to the edge at the wall's foot");
+    expect_vec(w[5], -0.5, 0, 1.5, "deepest");
+    // Second wall column i = 4: one more column from the west face.
+    const auto w2 = column_normals(run, 4, 5);
+    ASSERT_EQ(w2.size(), 6u);
+    expect_vec(w2[0], 0, 0, 0.5, "roof");
+    expect_vec(w2[1], 0, 0, 1.5, "the roof and the west face both 1.5 away: up");
+    expect_vec(w2[2], -1.5, 0, 0, "the west face 1.5 away");
+    // Roof interior: the n0 roof layers point up.
+    const auto in = column_normals(run, 5, 5);
+    ASSERT_EQ(in.size(), 2u);
+    expect_vec(in[0], 0, 0, 0.5, "roof interior");
+    expect_vec(in[1], 0, 0, 1.5, "roof interior, second layer");
+    // The street beside the wall: up.
+    const auto st = column_normals(run, 2, 5);
+    ASSERT_EQ(st.size(), 2u);
+    expect_vec(st[0], 0, 0, 0.5, "street");
+    expect_vec(st[1], 0, 0, 1.5, "street, second layer");
+    // The building's south-west corner column (3, 2): the west and south
+    // faces are equally near (the smaller x component wins); below the ground
+    // the two edges at the walls' feet (again west).
+    const auto cw = column_normals(run, 3, 2);
+    ASSERT_EQ(cw.size(), 6u);
+    expect_vec(cw[1], -0.5, 0, 0, "corner column at 2.5");
+    expect_vec(cw[4], -0.5, 0, 0.5, "corner column below the ground");
+    // The east wall points east.
+    const auto e = column_normals(run, 8, 5);
+    ASSERT_EQ(e.size(), 6u);
+    expect_vec(e[2], 0.5, 0, 0, "east wall");
+}
+
+// A corner of the fluid side: column (0, 0) with its two side neighbours
+// high and the diagonal one low: deep in it the nearest fluid point is the
+// corner point of the low column's box.
+TEST(ParticlesWriterNormals, CornerPoint) {
+    cmd::GridLayer z("elevation", pt::spec(4, 4, 1.0), 0.0f), h("building_height", z.spec, 0.0f);
+    // Everything 5 m high except column (2, 2) and beyond it.
+    for (std::size_t j = 0; j < 4; ++j)
+        for (std::size_t i = 0; i < 4; ++i) h.at(i, j) = (i >= 2 && j >= 2) ? 0.0f : 5.0f;
+    auto run = pt::run_writer(pt::city(z, h), {{"d0", "1"}, {"n0", "2"}}, "normals_corner.h5");
+    // Column (1, 1): its neighbours (2, 1) and (1, 2) are 5 m, (2, 2) 0 m.
+    const auto n = column_normals(run, 1, 1);
+    // A = floor(5 + 1/2) + 1 = 6: particles 4.5 .. -1.5.
+    ASSERT_EQ(n.size(), 7u);
+    expect_vec(n[0], 0, 0, 0.5, "top");
+    expect_vec(n[1], 0.5, 0.5, 0, "to the vertical edge of the low column");
+    expect_vec(n[5], 0.5, 0.5, 0.5, "below the ground: to the corner point");
+    expect_vec(n[6], 0.5, 0.5, 1.5, "deepest: to the corner point");
+}
+
+// A step in the ground, 1 d0 down to the east: the upper column's top
+// particle points up (tie with the face: up), the next to the step's foot
+// edge, the lower column up.
+TEST(ParticlesWriterNormals, GroundStep) {
+    cmd::GridLayer z("elevation", pt::spec(6, 3, 1.0)), h("building_height", z.spec, 0.0f);
+    for (std::size_t j = 0; j < 3; ++j)
+        for (std::size_t i = 0; i < 6; ++i) z.at(i, j) = i < 3 ? 1.0f : 0.0f;
+    auto run = pt::run_writer(pt::city(z, h), {{"d0", "1"}, {"n0", "2"}}, "normals_step.h5");
+    const auto up = column_normals(run, 2, 1);
+    ASSERT_EQ(up.size(), 3u);  // A = floor(1 + 1/2) + 1 = 2
+    expect_vec(up[0], 0, 0, 0.5, "upper top");
+    expect_vec(up[1], 0.5, 0, 0.5, "upper, at the lower ground's top layer: the step's foot");
+    expect_vec(up[2], 0.5, 0, 1.5, "upper, deepest");
+    const auto low = column_normals(run, 3, 1);
+    ASSERT_EQ(low.size(), 2u);
+    expect_vec(low[0], 0, 0, 0.5, "lower top");
+    expect_vec(low[1], 0, 0, 1.5, "lower second");
+    // Every ghost node (position + 2 normal) lies on the fluid side, above the
+    // column it is over.
+    for (std::size_t q = 0; q < run.p.size(); ++q) {
+        if (run.p.kind[q] != cmd::kBoundary) continue;
+        const double gx = run.p.x[q] + 2 * run.p.normal_x[q], gz = run.p.z[q] + 2 * run.p.normal_z[q];
+        const double ground = gx < 3 ? 1.0 : 0.0;
+        EXPECT_GE(gz, ground - 1e-6) << "ghost of particle at x " << run.p.x[q] << " z " << run.p.z[q];
     }
 }
