@@ -479,9 +479,12 @@ FluidParticleSampler::Columns FluidParticleSampler::columns(const ModelGrid& g,
     c.region.assign(g.size(), 0);
     c.count.assign(g.size(), 0);
     c.per_region.assign(regions.size(), 0);
+    c.figures.assign(regions.size(), {});
     for (std::size_t r = 0; r < regions.size(); ++r) {
         const FluidRegion& fr = regions[r];
+        RegionFigures& f = c.figures[r];
         std::size_t inside = 0;
+        std::size_t i_lo = s.nx, i_hi = 0, j_lo = s.ny, j_hi = 0;
         // Column centres xc(i) in [xmin, xmax): from about (xmin - x0)/d0 - 1/2,
         // one early so that rounding cannot skip a centre on the edge.
         // Clamped to [0, n] before the cast (a box far outside the model).
@@ -495,19 +498,34 @@ FluidParticleSampler::Columns FluidParticleSampler::columns(const ModelGrid& g,
                 if (s.xc(i) < fr.box.xmin) continue;
                 const std::size_t k = j * s.nx + i;
                 ++inside;
+                i_lo = std::min(i_lo, i), i_hi = std::max(i_hi, i), j_lo = std::min(j_lo, j), j_hi = std::max(j_hi, j);
                 if (c.region[k] != 0) continue;  // an earlier region has it
+                const double S = fr.surface(g, k), depth = S - g.top(k);
+                if (!(depth > 0)) continue;  // dry: a roof above the water
                 // Levels S - (m + 1/2) d0 >= Z + clearance (1e-9 d0 for rounding).
-                double levels = std::floor((fr.surface(g, k) - g.top(k) - clearance_) / d0_ - 0.5 + 1e-9);
-                if (levels < 0) continue;
+                double levels = std::floor((depth - clearance_) / d0_ - 0.5 + 1e-9);
                 if (levels > kMaxLayers)
                     throw OptionError("fluid region '" + fr.text + "' would stack " + num(levels) +
                                       " particles in a column at (" + num(s.xc(i)) + ", " + num(s.yc(j)) + ")");
-                const auto n = static_cast<std::uint32_t>(levels) + 1;
+                const auto n = levels < 0 ? 0u : static_cast<std::uint32_t>(levels) + 1;
                 c.region[k] = static_cast<std::uint16_t>(r + 1);
                 c.count[k] = n;
                 c.per_region[r] += n;
+                // What was asked here and what is made.
+                if (f.open_columns++ == 0) f.layers_min = f.layers_max = n;
+                f.layers_min = std::min(f.layers_min, n), f.layers_max = std::max(f.layers_max, n);
+                f.surface_min = std::min(f.surface_min, S), f.surface_max = std::max(f.surface_max, S);
+                f.depth_asked_min = std::min(f.depth_asked_min, depth);
+                f.depth_asked_max = std::max(f.depth_asked_max, depth);
+                f.volume_asked += depth * d0_ * d0_;
+                const double diff = n * d0_ - depth;
+                if (std::abs(diff) > std::abs(f.largest_difference)) f.largest_difference = diff;
             }
         }
+        f.columns = inside;
+        if (inside > 0)
+            f.made_box = {s.x0 + static_cast<double>(i_lo) * s.dx, s.y0 + static_cast<double>(j_lo) * s.dy,
+                          s.x0 + static_cast<double>(i_hi + 1) * s.dx, s.y0 + static_cast<double>(j_hi + 1) * s.dy};
         const std::string what = fr.form == FluidRegion::Form::Surface ? "fluid-box" : "fluid-depth";
         if (inside == 0)
             throw OptionError("particles." + what + ": '" + fr.text + "' holds no particle column of the model " +

@@ -9,6 +9,7 @@
 // z <= Z_c = z + h, so its top boundary particle stands d0/2 below Z_c; a
 // fluid region's surface S is the water surface, its top particle d0/2
 // below S. Each particle stands for a d0 cube centred on it.
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <functional>
@@ -154,10 +155,25 @@ public:
     FluidParticleSampler(double d0, double clearance_d0);
 
     // Which region owns each column and how many particles it gets there.
+    // What a region asked and what it made (issue 20 item 1), over its open
+    // columns: those it owns where its water surface S is above the solid
+    // surface Z (the water the user asked for is there; a column belongs to
+    // the first region that is open over it).
+    struct RegionFigures {
+        std::size_t columns = 0;           // column centres of the model in the box
+        std::size_t open_columns = 0;
+        double surface_min = INFINITY, surface_max = -INFINITY;  // S asked, m
+        double depth_asked_min = INFINITY, depth_asked_max = -INFINITY;  // S - Z, m
+        std::uint32_t layers_min = 0, layers_max = 0;  // fluid particles per open column
+        double volume_asked = 0;           // sum (S - Z) d0^2, m^3
+        double largest_difference = 0;     // made - asked depth (layers d0 - (S - Z)) largest in magnitude, m
+        Extent made_box;                   // faces of the box's columns: the box as the lattice makes it
+    };
     struct Columns {
         std::vector<std::uint16_t> region;  // 0: none, r + 1: regions[r]
         std::vector<std::uint32_t> count;   // fluid particles in the column
         std::vector<std::size_t> per_region;
+        std::vector<RegionFigures> figures;  // per region
         std::size_t total = 0;
     };
     // Throws OptionError for a region that holds no column centre of the

@@ -34,6 +34,19 @@ std::string fixed(double v, int digits) {
 
 constexpr std::size_t kMaxParticles = 1000000000;  // 10^9: about 60 GB with the write buffer
 
+// Lengths in the summary to a tenth of d0 (d0 = 1 m: 0.1 m; 0.02 m: 1 mm).
+int length_digits(double d0) { return std::clamp(static_cast<int>(std::ceil(-std::log10(d0))) + 1, 1, 6); }
+// v to about 4 significant digits (volumes from a tank to a city).
+std::string significant(double v) {
+    const double a = std::abs(v);
+    const int d = a > 0 ? std::clamp(3 - static_cast<int>(std::floor(std::log10(a))), 0, 9) : 0;
+    return fixed(v, d);
+}
+std::string range(double lo, double hi, int digits, const std::string& unit) {
+    if (fixed(lo, digits) == fixed(hi, digits)) return fixed(lo, digits) + unit;
+    return fixed(lo, digits) + " .. " + fixed(hi, digits) + unit;
+}
+
 }  // namespace
 
 class ParticlesWriter : public Writer {
@@ -171,12 +184,50 @@ private:
                        {"xmax", hi[0]}, {"ymax", hi[1]}, {"zmax", hi[2]}};
         r["grid"] = {{"nx", grid.spec.nx}, {"ny", grid.spec.ny}, {"x0", grid.spec.x0}, {"y0", grid.spec.y0},
                      {"resampled", grid.resampled}};
+        // Per region: the water asked against the water made (issue 20 item 1).
+        const int ld = length_digits(d0);
+        const double cell = d0 * d0, cube = d0 * d0 * d0;
         nlohmann::json rj = nlohmann::json::array();
-        for (std::size_t k = 0; k < regions.size(); ++k)
+        std::vector<std::string> region_lines;
+        for (std::size_t k = 0; k < regions.size(); ++k) {
+            const FluidRegion& fr = regions[k];
+            const auto& f = fcols.figures[k];
+            const bool surface = fr.form == FluidRegion::Form::Surface;
+            const double made = static_cast<double>(fcols.per_region[k]) * cube;
+            const double dmade_min = f.layers_min * d0, dmade_max = f.layers_max * d0;
+            const double pct = f.volume_asked > 0 ? 100.0 * (made - f.volume_asked) / f.volume_asked : 0.0;
             rj.push_back({{"group", k + 1},
-                          {"form", regions[k].form == FluidRegion::Form::Surface ? "surface" : "depth"},
-                          {"box", regions[k].text},
-                          {"particles", fcols.per_region[k]}});
+                          {"form", surface ? "surface" : "depth"},
+                          {"box", fr.text},
+                          {"asked", fr.value},
+                          {"particles", fcols.per_region[k]},
+                          {"columns", f.columns},
+                          {"open_columns", f.open_columns},
+                          {"open_area", static_cast<double>(f.open_columns) * cell},
+                          {"surface", {{"min", f.surface_min}, {"max", f.surface_max}}},
+                          {"depth_asked", {{"min", f.depth_asked_min}, {"max", f.depth_asked_max}}},
+                          {"depth_made", {{"min", dmade_min}, {"max", dmade_max}}},
+                          {"layers", {{"min", f.layers_min}, {"max", f.layers_max}}},
+                          {"largest_depth_difference", f.largest_difference},
+                          {"volume_asked", f.volume_asked},
+                          {"volume_made", made},
+                          {"volume_difference", made - f.volume_asked},
+                          {"volume_difference_percent", pct},
+                          {"box_made", {{"xmin", f.made_box.xmin}, {"ymin", f.made_box.ymin},
+                                        {"xmax", f.made_box.xmax}, {"ymax", f.made_box.ymax}}}});
+            std::string line = "particles: fluid " + std::to_string(k + 1) + " (" +
+                               (surface ? "fluid-box " : "fluid-depth ") + fr.text + "): water surface " +
+                               range(f.surface_min, f.surface_max, ld, " m") + " over " +
+                               with_commas(f.open_columns) + " columns (" +
+                               significant(static_cast<double>(f.open_columns) * cell) + " m2); depth asked " +
+                               range(f.depth_asked_min, f.depth_asked_max, ld, " m") + ", made " +
+                               range(dmade_min, dmade_max, ld, " m") + " (" +
+                               range(f.layers_min, f.layers_max, 0, " layers") + "); volume asked " +
+                               significant(f.volume_asked) + " m3, made " + significant(made) + " m3 (" +
+                               (pct >= 0 ? "+" : "") + fixed(pct, 2) + " %); largest depth difference " +
+                               (f.largest_difference >= 0 ? "+" : "") + fixed(f.largest_difference, ld) + " m";
+            region_lines.push_back(line);
+        }
         r["fluid_regions"] = rj;
         r["peak_memory_bytes"] = peak;
         r["seconds_model"] = t_model;
@@ -188,6 +239,7 @@ private:
                        " fluid = " + with_commas(n) + " particles (d0 " + fixed(d0, 3) + " m, n0 " +
                        std::to_string(n0_) + ", " + std::to_string(grid.spec.nx) + " x " +
                        std::to_string(grid.spec.ny) + " columns" + (grid.resampled ? ", resampled" : "") + ")");
+        for (const auto& line : region_lines) ctx.report.say(line);
         ctx.report.say("particles: bounds x " + fixed(lo[0], 2) + " .. " + fixed(hi[0], 2) + ", y " +
                        fixed(lo[1], 2) + " .. " + fixed(hi[1], 2) + ", z " + fixed(lo[2], 2) + " .. " +
                        fixed(hi[2], 2) + " m");

@@ -64,6 +64,14 @@ TEST(ParticlesCli, ConvertsAndReports) {
     EXPECT_NE(r.out.find("fluid"), std::string::npos) << r.out;
     EXPECT_NE(r.out.find("bounds x 5000.50 .. 5039.50"), std::string::npos) << r.out;
     EXPECT_NE(r.out.find("peak memory"), std::string::npos) << r.out;
+    // The water asked and made, per region (3 m and 2 m of water: whole layers).
+    EXPECT_NE(r.out.find("particles: fluid 1 (fluid-box 5000,7000,5010,7030,4): water surface 4.0 m over 300 columns "
+                         "(300.0 m2); depth asked 3.0 m, made 3.0 m (3 layers); volume asked 900.0 m3, made 900.0 m3 "
+                         "(+0.00 %); largest depth difference +0.0 m"),
+              std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("particles: fluid 2 (fluid-depth 5010,7000,5015,7030,2): water surface 3.0 m over 150 columns "
+                         "(150.0 m2); depth asked 2.0 m, made 2.0 m (2 layers)"),
+              std::string::npos) << r.out;
 
     std::ifstream f(rep);
     const auto j = nlohmann::json::parse(f);

@@ -675,3 +675,97 @@ TEST(ParticlesWriterNormals, GroundStep) {
         EXPECT_GE(gz, ground - 1e-6) << "ghost of particle at x " << run.p.x[q] << " z " << run.p.z[q];
     }
 }
+
+// ------------------------------------------------------------------ the water asked and made
+
+// A laboratory column: 0.55 m of water at d0 = 0.02 m is 27.5 layers. The
+// default rounds the depth down to 27 layers (0.54 m: the top particle at
+// 0.54, d0/2 below the water surface, the lowest at 0.02, 3 d0/2 above the
+// floor); clearance 0 rounds to the nearest, 28 (0.56 m). The report gives the
+// depth and volume asked and made.
+TEST(ParticlesWriterWater, DepthAndVolumeMadeAgainstAsked) {
+    const double d0 = 0.02;
+    cmd::GridLayer z("elevation", pt::spec(100, 50, d0), 0.0f), h("building_height", z.spec, 0.0f);
+    for (const char* clearance : {"0.5", "0"}) {
+        const bool down = std::string(clearance) == "0.5";
+        auto run = pt::run_writer(pt::city(z, h), {{"d0", "0.02"}, {"fluid-box", "0,0,1.22,1,0.55"},
+                                                  {"fluid-clearance", clearance}},
+                                  "tank_column.h5");
+        const std::size_t layers = down ? 27 : 28;
+        auto fl = pt::by_column(run.p, cmd::kFluid, z.spec);
+        ASSERT_EQ(fl.misplaced, 0u);
+        ASSERT_EQ(fl.at(0, 0).size(), layers);
+        EXPECT_NEAR(fl.at(0, 0).front(), 0.54, 1e-9) << "top particle d0/2 below the water surface";
+        EXPECT_NEAR(fl.at(0, 0).back(), down ? 0.02 : 0.0, 1e-9);
+        const auto& r = run.report["particles"]["fluid_regions"][0];
+        EXPECT_EQ(r["columns"].get<std::size_t>(), 61u * 50u);
+        EXPECT_EQ(r["open_columns"].get<std::size_t>(), 61u * 50u);
+        EXPECT_NEAR(r["open_area"].get<double>(), 1.22, 1e-9);
+        EXPECT_NEAR(r["surface"]["min"].get<double>(), 0.55, 1e-9);
+        EXPECT_NEAR(r["depth_asked"]["max"].get<double>(), 0.55, 1e-9);
+        EXPECT_NEAR(r["depth_made"]["min"].get<double>(), layers * d0, 1e-9);
+        EXPECT_NEAR(r["depth_made"]["max"].get<double>(), layers * d0, 1e-9);
+        EXPECT_EQ(r["layers"]["max"].get<std::size_t>(), layers);
+        EXPECT_NEAR(r["volume_asked"].get<double>(), 0.55 * 1.22 * 1.0, 1e-9);
+        EXPECT_NEAR(r["volume_made"].get<double>(), 61 * 50 * layers * d0 * d0 * d0, 1e-9);
+        EXPECT_NEAR(r["volume_difference_percent"].get<double>(), 100.0 * (layers * d0 - 0.55) / 0.55, 1e-6);
+        EXPECT_NEAR(r["largest_depth_difference"].get<double>(), layers * d0 - 0.55, 1e-9);
+        // The printed line a user checks.
+        bool said = false;
+        for (const auto& l : run.report["summary"]) {
+            const std::string line = l.get<std::string>();
+            if (line.rfind("particles: fluid 1 ", 0) != 0) continue;
+            said = true;
+            const std::string want = std::string("depth asked 0.550 m, made ") + (down ? "0.540" : "0.560") +
+                                     " m (" + std::to_string(layers) + " layers); volume asked 0.6710 m3, made " +
+                                     (down ? "0.6588" : "0.6832") + " m3 (" + (down ? "-1.82" : "+1.82") +
+                                     " %); largest depth difference " + (down ? "-0.010" : "+0.010") + " m";
+            EXPECT_NE(line.find(want), std::string::npos) << line;
+            EXPECT_NE(line.find("water surface 0.550 m over 3,050 columns (1.220 m2)"), std::string::npos) << line;
+        }
+        EXPECT_TRUE(said);
+    }
+}
+
+// One water surface over a slope and a building: the depth asked varies by
+// column; each open column (water surface above the ground or roof) gets
+// floor(S - Z) layers at d0 = 1 (the lowest at least d0/2 above the surface);
+// volumes and the largest difference summed independently here.
+TEST(ParticlesWriterWater, SlopeUnderOneSurface) {
+    cmd::GridLayer z("elevation", pt::spec(20, 6, 1.0)), h("building_height", z.spec, 0.0f);
+    for (std::size_t j = 0; j < 6; ++j)
+        for (std::size_t i = 0; i < 20; ++i) z.at(i, j) = 0.37f * static_cast<float>(i);
+    // A building 1.5 m high on columns 2..3 (roofs 2.24, 2.61), one 9 m high on column 5 (dry).
+    for (std::size_t j = 0; j < 6; ++j) h.at(2, j) = h.at(3, j) = 1.5f, h.at(5, j) = 9.0f;
+    const double S = 4.3;
+    auto run = pt::run_writer(pt::city(z, h), {{"d0", "1"}, {"fluid-box", "0,0,20,6,4.3"}}, "slope_water.h5");
+    auto fl = pt::by_column(run.p, cmd::kFluid, z.spec);
+    double asked = 0, largest = 0;
+    std::size_t open = 0, made = 0;
+    for (std::size_t j = 0; j < 6; ++j)
+        for (std::size_t i = 0; i < 20; ++i) {
+            const double Z = static_cast<double>(z.at(i, j)) + static_cast<double>(h.at(i, j)), depth = S - Z;
+            const std::size_t n = depth > 0 ? static_cast<std::size_t>(std::floor(depth + 1e-9)) : 0;
+            ASSERT_EQ(fl.at(i, j).size(), n) << i << "," << j;
+            if (n) {
+                EXPECT_NEAR(fl.at(i, j).front(), S - 0.5, 1e-9);
+                EXPECT_GE(fl.at(i, j).back() - Z, 0.5 - 1e-9);
+                EXPECT_LT(fl.at(i, j).back() - Z, 1.5);
+            }
+            if (depth <= 0) continue;
+            ++open;
+            made += n;
+            asked += depth;
+            if (std::abs(n - depth) > std::abs(largest)) largest = n - depth;
+        }
+    const auto& r = run.report["particles"]["fluid_regions"][0];
+    EXPECT_EQ(r["open_columns"].get<std::size_t>(), open);
+    EXPECT_EQ(r["columns"].get<std::size_t>(), 120u);
+    EXPECT_EQ(r["particles"].get<std::size_t>(), made);
+    EXPECT_NEAR(r["volume_asked"].get<double>(), asked, 1e-6);
+    EXPECT_NEAR(r["volume_made"].get<double>(), static_cast<double>(made), 1e-9);
+    EXPECT_NEAR(r["largest_depth_difference"].get<double>(), largest, 1e-6);
+    EXPECT_NEAR(r["depth_asked"]["max"].get<double>(), S, 1e-9);
+    EXPECT_EQ(r["layers"]["min"].get<std::size_t>(), 0u);  // the shallow columns up the slope
+    EXPECT_EQ(r["layers"]["max"].get<std::size_t>(), 4u);
+}
