@@ -200,6 +200,8 @@ ModelGrid make_model_grid(const Dataset& data, double d0, const std::optional<Ex
     g.spec.ny = static_cast<std::size_t>(std::floor(fy + 1e-6));
     if (g.spec.nx == 0 || g.spec.ny == 0)
         throw OptionError("particles.extent: " + e.text() + " is narrower than d0 = " + num(d0) + " m");
+    g.i1 = g.spec.nx;
+    g.j1 = g.spec.ny;
     g.resampled = !on_lattice(elev.spec, g.spec) || !on_lattice(height.spec, g.spec) ||
                   (ids && !on_lattice(ids->spec, g.spec));
 
@@ -437,28 +439,44 @@ std::string add_side_walls(ModelGrid& g, const std::string& sides, double top, i
             on[k] = true;
         }
     }
-    const std::size_t nx = g.spec.nx, ny = g.spec.ny, t = static_cast<std::size_t>(thickness);
-    if (((on[0] || on[1]) && nx <= 2 * t) || ((on[2] || on[3]) && ny <= 2 * t))
-        throw OptionError(option + ": the model (" + std::to_string(nx) + " x " + std::to_string(ny) +
-                          " columns) is too small for walls " + std::to_string(thickness) + " columns thick");
+    if (!std::isfinite(top)) throw OptionError(option + ": the walls' top must be a finite elevation");
     std::string out;
     for (int a = 0; a < 4; ++a)
         if (on[a]) {
             if (!out.empty()) out += ' ';
             out += names[a];
         }
+    // The walls stand outside the extent: the grid grows by `thickness`
+    // columns on each walled side, so that the walls' inner faces are the
+    // extent's edges and every column of the extent stays as it was.
+    const std::size_t t = static_cast<std::size_t>(thickness);
+    const std::size_t wx0 = on[0] ? t : 0, wx1 = on[1] ? t : 0, wy0 = on[2] ? t : 0, wy1 = on[3] ? t : 0;
+    const std::size_t nx = g.spec.nx, ny = g.spec.ny, NX = nx + wx0 + wx1, NY = ny + wy0 + wy1;
+    ModelGrid w2;
+    w2.spec = g.spec;
+    w2.spec.nx = NX;
+    w2.spec.ny = NY;
+    w2.spec.x0 = g.spec.x0 - static_cast<double>(wx0) * g.spec.dx;
+    w2.spec.y0 = g.spec.y0 - static_cast<double>(wy0) * g.spec.dy;
+    w2.resampled = g.resampled;
+    // A wall is ground at the wall top, not a building.
+    w2.z.assign(NX * NY, top);
+    w2.h.assign(NX * NY, 0.0);
+    w2.building.assign(NX * NY, 0);
+    if (!g.source.empty()) w2.source.assign(NX * NY, kSourceData);
     for (std::size_t j = 0; j < ny; ++j)
         for (std::size_t i = 0; i < nx; ++i) {
-            const bool wall = (on[0] && i < t) || (on[1] && i >= nx - t) || (on[2] && j < t) || (on[3] && j >= ny - t);
-            if (!wall) continue;
-            const std::size_t k = j * nx + i;
-            // A wall is ground, not a building: no building is left standing in it.
-            if (g.top(k) < top) {
-                g.z[k] = top;
-                g.h[k] = 0;
-                g.building[k] = 0;
-            }
+            const std::size_t k = j * nx + i, K = (j + wy0) * NX + i + wx0;
+            w2.z[K] = g.z[k];
+            w2.h[K] = g.h[k];
+            w2.building[K] = g.building[k];
+            if (!g.source.empty()) w2.source[K] = g.source[k];
         }
+    w2.i0 = g.i0 + wx0;
+    w2.i1 = g.i1 + wx0;
+    w2.j0 = g.j0 + wy0;
+    w2.j1 = g.j1 + wy0;
+    g = std::move(w2);
     return out;
 }
 
@@ -495,7 +513,7 @@ FluidParticleSampler::Columns FluidParticleSampler::columns(const ModelGrid& g,
         for (auto j = first(fr.box.ymin, s.y0, s.dy, s.ny); j < s.ny && s.yc(j) < fr.box.ymax; ++j) {
             if (s.yc(j) < fr.box.ymin) continue;
             for (auto i = first(fr.box.xmin, s.x0, s.dx, s.nx); i < s.nx && s.xc(i) < fr.box.xmax; ++i) {
-                if (s.xc(i) < fr.box.xmin) continue;
+                if (s.xc(i) < fr.box.xmin || !g.in_extent(i, j)) continue;  // no water in the walls
                 const std::size_t k = j * s.nx + i;
                 ++inside;
                 i_lo = std::min(i_lo, i), i_hi = std::max(i_hi, i), j_lo = std::min(j_lo, j), j_hi = std::max(j_hi, j);
@@ -529,7 +547,9 @@ FluidParticleSampler::Columns FluidParticleSampler::columns(const ModelGrid& g,
         const std::string what = fr.form == FluidRegion::Form::Surface ? "fluid-box" : "fluid-depth";
         if (inside == 0)
             throw OptionError("particles." + what + ": '" + fr.text + "' holds no particle column of the model " +
-                              Extent{s.x0, s.y0, s.x1(), s.y1()}.text());
+                              Extent{s.x0 + static_cast<double>(g.i0) * s.dx, s.y0 + static_cast<double>(g.j0) * s.dy,
+                                     s.x0 + static_cast<double>(g.i1) * s.dx, s.y0 + static_cast<double>(g.j1) * s.dy}
+                                  .text());
         if (c.per_region[r] == 0)
             throw OptionError("particles." + what + ": '" + fr.text + "' makes no fluid particle: its water surface is "
                               "less than the clearance (" + num(clearance_) + " m) above the ground or roofs "

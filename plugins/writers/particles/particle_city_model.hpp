@@ -29,16 +29,31 @@ struct Extent {
     std::string text() const;
 };
 
+// Codes of the grid layer `elevation_source` (cmd_schema/layers.md): where
+// each cell's elevation comes from.
+enum ElevationSource : std::uint8_t {
+    kSourceNoData = 0,        // no data: an error inside the model, like nodata
+    kSourceData = 1,          // from data
+    kSourceExtrapolated = 2,  // extrapolated beyond the data
+    kSourceWaterLevel = 3,    // sea or water whose level is known but not its depth
+    kSourceBathymetry = 4,    // bathymetry
+};
+
 // The ground elevation z, building height h and building id on the d0
 // lattice. Index k = j * nx + i, column centre (spec.xc(i), spec.yc(j)).
+// Columns [i0, i1) x [j0, j1) are the model extent; outside them, walls
+// (add_side_walls).
 struct ModelGrid {
     GridSpec spec;                       // dx = dy = d0
     std::vector<double> z;               // ground elevation, m
     std::vector<double> h;               // building height, m (0: no building)
     std::vector<std::int32_t> building;  // building id, 0 where none (all 0 without a building_id grid)
+    std::vector<std::uint8_t> source;    // elevation_source codes; empty without that grid
     bool resampled = false;              // false when the input grids were used as they are
+    std::size_t i0 = 0, i1 = 0, j0 = 0, j1 = 0;
 
     std::size_t size() const { return spec.size(); }
+    bool in_extent(std::size_t i, std::size_t j) const { return i >= i0 && i < i1 && j >= j0 && j < j1; }
     // Z = z + h, the solid surface of the column (SPEC 9's Z).
     double top(std::size_t k) const { return z[k] + h[k]; }
     // The top of the solid beyond the model's edge next to edge column k:
@@ -56,13 +71,14 @@ struct ModelGrid {
 // cover; OptionError for a bad d0 or extent.
 ModelGrid make_model_grid(const Dataset& data, double d0, const std::optional<Extent>& extent);
 
-// Side walls (beyond the paper): the outermost `thickness` columns on each
-// of `sides` (any of x- x+ y- y+, space- or comma-separated) have their
-// ground raised to `top` where it is lower, so that the boundary particles
-// close those sides of the model up to `top` and the water stays in (a
-// strip cut out of a town, a reservoir). Returns the sides as given back in
-// a canonical order ("x- y- y+"). Throws OptionError naming `option` for an
-// unknown side or a model narrower than two walls.
+// Side walls (beyond the paper): `thickness` columns of ground at `top`
+// added outside the extent on each of `sides` (any of x- x+ y- y+, space- or
+// comma-separated; corners where two walled sides meet are wall too), so
+// that the walls' inner faces are the extent's edges: a tank drawn as the
+// extent holds exactly that much water. The boundary particles then close
+// those sides of the model up to `top` and the water stays in (a tank, a
+// reservoir, a strip cut out of a town). Returns the sides in a canonical
+// order ("x- y- y+"). Throws OptionError naming `option` for an unknown side.
 std::string add_side_walls(ModelGrid& g, const std::string& sides, double top, int thickness,
                            const std::string& option);
 

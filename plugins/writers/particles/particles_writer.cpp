@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <optional>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -66,8 +67,8 @@ public:
               "d0 (>= 0; 0.5: depths rounded down to whole layers, 0: to the nearest)",
               clearance_, 0.5);
         o.add("walls",
-              "close these sides of the model with walls n0 columns thick (any of x- x+ y- y+): their ground is "
-              "raised to wall-top, so that water stays in; beyond the paper",
+              "close these sides of the model (any of x- x+ y- y+) with walls n0 columns thick up to wall-top, "
+              "standing outside the extent (their inner faces on its edges), so that water stays in; beyond the paper",
               walls_, "");
         o.add("wall-top",
               "elevation of the walls' top, m (0: the highest water surface of the fluid regions plus 2 d0)",
@@ -107,6 +108,10 @@ private:
 
         // Every check on options and data happens before anything is written.
         ModelGrid grid = make_model_grid(data, d0, extent);  // throws for a missing grid or bad d0
+        // The extent as asked and as made (whole d0 columns from its south-west corner).
+        const GridSpec& es = data.grids.at("elevation").spec;
+        const Extent asked = extent.value_or(Extent{es.x0, es.y0, es.x1(), es.y1()});
+        const Extent made{grid.spec.x0, grid.spec.y0, grid.spec.x1(), grid.spec.y1()};
         std::string walls;
         double wall_top = wall_top_;
         if (!walls_.empty()) {
@@ -123,6 +128,9 @@ private:
             }
             walls = add_side_walls(grid, walls_, wall_top, n0_, "particles.walls");
         }
+        // The extent's columns in the (possibly walled) grid.
+        const Extent inner{grid.spec.x0 + static_cast<double>(grid.i0) * d0, grid.spec.y0 + static_cast<double>(grid.j0) * d0,
+                           grid.spec.x0 + static_cast<double>(grid.i1) * d0, grid.spec.y0 + static_cast<double>(grid.j1) * d0};
         BoundaryParticleSampler boundary(d0, n0_);
         FluidParticleSampler fluid(d0, clearance_);
         const std::vector<std::uint32_t> bcount = boundary.column_counts(grid);
@@ -179,7 +187,51 @@ private:
         r["smoothing_length"] = attr.smoothing_length;
         r["crs_epsg"] = attr.crs_epsg;
         r["fluid_clearance"] = fluid.clearance();
-        if (!walls.empty()) r["walls"] = {{"sides", walls}, {"top", wall_top}, {"thickness_columns", n0_}};
+        r["extent"] = {{"xmin", inner.xmin}, {"ymin", inner.ymin}, {"xmax", inner.xmax}, {"ymax", inner.ymax},
+                       {"columns_x", grid.i1 - grid.i0}, {"columns_y", grid.j1 - grid.j0}};
+        // Where the walls stand (issue 20 item 2): outside the extent, their
+        // inner faces on its edges.
+        std::string walls_line;
+        if (!walls.empty()) {
+            const double t = n0_ * d0;
+            nlohmann::json faces = nlohmann::json::array();
+            std::string where;
+            std::istringstream in(walls);
+            for (std::string side; in >> side;) {
+                const bool x = side[0] == 'x', lo = side[1] == '-';
+                const double face = x ? (lo ? inner.xmin : inner.xmax) : (lo ? inner.ymin : inner.ymax);
+                const double outer = lo ? face - t : face + t;
+                faces.push_back({{"side", side}, {"inner_face", face}, {"outer_face", outer}});
+                where += (where.empty() ? "" : ", ") + side + " " + std::string(x ? "x" : "y") + " " +
+                         fixed(std::min(face, outer), length_digits(d0)) + " .. " +
+                         fixed(std::max(face, outer), length_digits(d0));
+            }
+            r["walls"] = {{"sides", walls}, {"top", wall_top}, {"thickness_columns", n0_}, {"thickness", t},
+                          {"faces", faces}};
+            walls_line = "particles: walls outside the extent, " + std::to_string(n0_) + " columns (" +
+                         fixed(t, length_digits(d0)) + " m) thick, top at z = " + fixed(wall_top, length_digits(d0)) +
+                         " m: " + where + " m (inner faces on the extent's edges)";
+        }
+        // Lengths the d0 lattice rounded (issue 20 item 2): the extent, and
+        // each fluid box as its columns make it (within the extent).
+        nlohmann::json rounded = nlohmann::json::array();
+        std::string rounded_text;
+        auto compare = [&](const std::string& what, double a0, double a1, double m0, double m1) {
+            if (std::abs(a0 - m0) <= 1e-6 * d0 && std::abs(a1 - m1) <= 1e-6 * d0) return;
+            rounded.push_back({{"what", what}, {"asked", {a0, a1}}, {"made", {m0, m1}}});
+            const int ldg = length_digits(d0);
+            rounded_text += (rounded_text.empty() ? "" : "; ") + what + " " + fixed(a0, ldg) + " .. " + fixed(a1, ldg) +
+                            " -> " + fixed(m0, ldg) + " .. " + fixed(m1, ldg) + " m";
+        };
+        compare("extent x", asked.xmin, asked.xmax, made.xmin, made.xmax);
+        compare("extent y", asked.ymin, asked.ymax, made.ymin, made.ymax);
+        for (std::size_t k = 0; k < regions.size(); ++k) {
+            const Extent& b = regions[k].box;
+            const Extent& m = fcols.figures[k].made_box;
+            compare("fluid " + std::to_string(k + 1) + " box x", b.xmin, b.xmax, m.xmin, m.xmax);
+            compare("fluid " + std::to_string(k + 1) + " box y", b.ymin, b.ymax, m.ymin, m.ymax);
+        }
+        r["rounded"] = rounded;
         r["bounds"] = {{"xmin", lo[0]}, {"ymin", lo[1]}, {"zmin", lo[2]},
                        {"xmax", hi[0]}, {"ymax", hi[1]}, {"zmax", hi[2]}};
         r["grid"] = {{"nx", grid.spec.nx}, {"ny", grid.spec.ny}, {"x0", grid.spec.x0}, {"y0", grid.spec.y0},
@@ -239,6 +291,10 @@ private:
                        " fluid = " + with_commas(n) + " particles (d0 " + fixed(d0, 3) + " m, n0 " +
                        std::to_string(n0_) + ", " + std::to_string(grid.spec.nx) + " x " +
                        std::to_string(grid.spec.ny) + " columns" + (grid.resampled ? ", resampled" : "") + ")");
+        if (!walls_line.empty()) ctx.report.say(walls_line);
+        if (!rounded_text.empty())
+            ctx.report.say("particles: rounded to whole columns of d0 = " + fixed(d0, length_digits(d0) + 1) +
+                           " m: " + rounded_text);
         for (const auto& line : region_lines) ctx.report.say(line);
         ctx.report.say("particles: bounds x " + fixed(lo[0], 2) + " .. " + fixed(hi[0], 2) + ", y " +
                        fixed(lo[1], 2) + " .. " + fixed(hi[1], 2) + ", z " + fixed(lo[2], 2) + " .. " +

@@ -222,53 +222,131 @@ TEST(ParticlesWriter, FluidDepthFollowsTheGround) {
     EXPECT_EQ(pt::count_kind(run.p, cmd::kFluid), 6u * 8u * 3u);
 }
 
-// Side walls: the outer n0 columns of x-, y- and y+ raised to the wall top
-// (default: the water surface 7.5 + 2 d0 = 9.5), ground there, no fluid in
-// them, the x+ side left open; a building in a wall column is replaced by
-// the wall; bad sides are errors naming the option.
-TEST(ParticlesWriter, SideWallsCloseTheGivenSides) {
-    BoxCity c(20, 12, 1.0, 2.0f, 0, 3, 4, 6, 5.0f);  // a 5 m building across the x- wall's columns
+// Side walls stand outside the extent: n0 columns of ground at the wall top
+// (default: the water surface 7.5 + 2 d0 = 9.5) beyond x-, y- and y+, the
+// corners between them too; the extent's columns are as without walls (a
+// building on its edge stays), the water fills the whole extent up to the
+// walls' inner faces and none is in the walls; the x+ side is left open; the
+// report says where each wall stands. Bad sides are errors naming the option.
+TEST(ParticlesWriter, SideWallsStandOutsideTheExtent) {
+    BoxCity c(20, 12, 1.0, 2.0f, 0, 3, 4, 6, 5.0f);  // a 5 m building on the x- edge
     auto run = pt::run_writer(pt::city(c.z, c.h, &c.id),
                               {{"d0", "1"}, {"fluid-box", "0,0,10,12,7.5"}, {"walls", "x-, y- y+"}}, "walls.h5");
-    auto bc = pt::by_column(run.p, cmd::kBoundary, c.z.spec);
-    auto fl = pt::by_column(run.p, cmd::kFluid, c.z.spec);
-    for (std::size_t j = 0; j < 12; ++j)
-        for (std::size_t i = 0; i < 20; ++i) {
-            const bool wall = i < 2 || j < 2 || j >= 10;
-            const bool building = !wall && i < 3 && j >= 4 && j < 6;
+    // The model: x in [-2, 20), y in [-2, 14), 22 x 16 columns.
+    const auto ms = pt::spec(22, 16, 1.0, -2, -2);
+    auto bc = pt::by_column(run.p, cmd::kBoundary, ms);
+    auto fl = pt::by_column(run.p, cmd::kFluid, ms);
+    ASSERT_EQ(bc.misplaced + fl.misplaced, 0u);
+    std::size_t fluid_columns = 0;
+    for (std::size_t j = 0; j < 16; ++j)
+        for (std::size_t i = 0; i < 22; ++i) {
+            const double x = ms.xc(i), y = ms.yc(j);
+            const bool wall = x < 0 || y < 0 || y > 12;
+            const bool building = !wall && x < 3 && y > 4 && y < 6;
             const double top = wall ? 9.5 : building ? 7.0 : 2.0;
-            ASSERT_FALSE(bc.at(i, j).empty());
-            EXPECT_NEAR(bc.at(i, j).front(), top - 0.5, kTol) << i << "," << j;
-            if (wall) EXPECT_TRUE(fl.at(i, j).empty()) << i << "," << j;
-            if (!wall && !building && i < 10) EXPECT_EQ(fl.at(i, j).size(), 5u) << i << "," << j;
+            ASSERT_FALSE(bc.at(i, j).empty()) << x << "," << y;
+            EXPECT_NEAR(bc.at(i, j).front(), top - 0.5, kTol) << x << "," << y;
+            if (wall) EXPECT_TRUE(fl.at(i, j).empty()) << x << "," << y;
+            if (!wall && !building && x < 10) {
+                EXPECT_EQ(fl.at(i, j).size(), 5u) << x << "," << y;
+                ++fluid_columns;
+            }
         }
-    // The building's columns in the wall (lower than it) are wall, group 0
-    // (the ground); the rest of it stays a building. A building taller than
-    // the wall would stay.
+    EXPECT_EQ(fluid_columns, 10u * 12u - 3u * 2u);
     for (std::size_t q = 0; q < run.p.size(); ++q)
-        if (run.p.kind[q] == cmd::kBoundary && run.p.x[q] < 2 && run.p.y[q] > 4 && run.p.y[q] < 6)
-            EXPECT_EQ(run.p.group[q], 0);
-    EXPECT_EQ(run.report["particles"]["walls"]["sides"].get<std::string>(), "x- y- y+");
-    EXPECT_NEAR(run.report["particles"]["walls"]["top"].get<double>(), 9.5, kTol);
-    // A wall top given: 20 m.
+        if (run.p.kind[q] == cmd::kBoundary && run.p.x[q] < 0) EXPECT_EQ(run.p.group[q], 0) << "walls are ground";
+    const auto& w = run.report["particles"]["walls"];
+    EXPECT_EQ(w["sides"].get<std::string>(), "x- y- y+");
+    EXPECT_NEAR(w["top"].get<double>(), 9.5, kTol);
+    EXPECT_NEAR(w["thickness"].get<double>(), 2.0, kTol);
+    ASSERT_EQ(w["faces"].size(), 3u);
+    EXPECT_EQ(w["faces"][0]["side"].get<std::string>(), "x-");
+    EXPECT_NEAR(w["faces"][0]["inner_face"].get<double>(), 0.0, kTol);
+    EXPECT_NEAR(w["faces"][0]["outer_face"].get<double>(), -2.0, kTol);
+    EXPECT_NEAR(w["faces"][2]["inner_face"].get<double>(), 12.0, kTol);
+    EXPECT_NEAR(w["faces"][2]["outer_face"].get<double>(), 14.0, kTol);
+    const auto& e = run.report["particles"]["extent"];
+    EXPECT_NEAR(e["xmin"].get<double>(), 0.0, kTol);
+    EXPECT_NEAR(e["ymax"].get<double>(), 12.0, kTol);
+    EXPECT_EQ(e["columns_x"].get<std::size_t>(), 20u);
+    bool said = false;
+    for (const auto& l : run.report["summary"])
+        said |= l.get<std::string>() ==
+                "particles: walls outside the extent, 2 columns (2.0 m) thick, top at z = 9.5 m: x- x -2.0 .. 0.0, "
+                "y- y -2.0 .. 0.0, y+ y 12.0 .. 14.0 m (inner faces on the extent's edges)";
+    EXPECT_TRUE(said) << run.report["summary"].dump();
+    // A wall top given: 20 m; the building on the x- edge is not walled.
     auto high = pt::run_writer(pt::city(c.z, c.h, &c.id),
                                {{"d0", "1"}, {"fluid-box", "0,0,10,12,7.5"}, {"walls", "y+"}, {"wall-top", "20"}},
                                "walls20.h5");
-    auto hb = pt::by_column(high.p, cmd::kBoundary, c.z.spec);
-    EXPECT_NEAR(hb.at(5, 11).front(), 19.5, kTol);
-    EXPECT_NEAR(hb.at(5, 9).front(), 1.5, kTol);
-    EXPECT_NEAR(hb.at(0, 5).front(), 6.5, kTol);  // x- not walled: the building stands
-    // Bad sides, and walls thicker than half the model, name the option.
-    cmd::GridLayer sz("elevation", pt::spec(4, 12, 1.0), 0.0f), sh("building_height", sz.spec, 0.0f);
-    const std::vector<std::tuple<cmd::Dataset, std::string, std::string>> bad = {
-        {pt::city(c.z, c.h, &c.id), "x- z+", "unknown side 'z+'"},
-        {pt::city(sz, sh), "x+", "too small for walls 2 columns thick"}};
-    for (const auto& [data, walls, why] : bad) {
-        const std::string msg = pt::write_error(data, {{"d0", "1"}, {"fluid-box", "0,0,4,12,7.5"}, {"walls", walls}},
-                                                pt::scratch("bad_walls.h5"));
-        EXPECT_NE(msg.find("particles.walls: "), std::string::npos) << msg;
-        EXPECT_NE(msg.find(why), std::string::npos) << msg;
-    }
+    auto hb = pt::by_column(high.p, cmd::kBoundary, pt::spec(20, 14, 1.0));
+    EXPECT_NEAR(hb.at(5, 12).front(), 19.5, kTol);
+    EXPECT_NEAR(hb.at(5, 13).front(), 19.5, kTol);
+    EXPECT_NEAR(hb.at(5, 11).front(), 1.5, kTol);
+    EXPECT_NEAR(hb.at(0, 5).front(), 6.5, kTol);
+    // A model one column wide can be walled (the walls are outside it).
+    cmd::GridLayer sz("elevation", pt::spec(1, 12, 1.0), 0.0f), sh("building_height", sz.spec, 0.0f);
+    auto thin = pt::run_writer(pt::city(sz, sh), {{"d0", "1"}, {"fluid-box", "0,0,1,12,3"}, {"walls", "x- x+"}},
+                               "walls_thin.h5");
+    EXPECT_EQ(pt::count_kind(thin.p, cmd::kFluid), 12u * 3u);
+    // Bad sides name the option.
+    const std::string msg = pt::write_error(pt::city(c.z, c.h, &c.id),
+                                            {{"d0", "1"}, {"fluid-box", "0,0,4,12,7.5"}, {"walls", "x- z+"}},
+                                            pt::scratch("bad_walls.h5"));
+    EXPECT_NE(msg.find("particles.walls: unknown side 'z+'"), std::string::npos) << msg;
+}
+
+// A tank drawn as the extent, 3.22 x 1 m at d0 = 0.02 m, walled on every
+// side: the water fills exactly the 161 x 50 columns of the extent, the
+// walls' inner faces are its edges (their normals point into the tank), and
+// nothing is reported rounded. An extent 3.23 m long (not whole columns) and
+// a fluid box 1.228 m long are reported rounded to 3.22 and 1.22 m.
+TEST(ParticlesWriter, TankWallsAndRoundedLengths) {
+    const double d0 = 0.02;
+    cmd::GridLayer z("elevation", pt::spec(161, 50, d0), 0.0f), h("building_height", z.spec, 0.0f);
+    auto run = pt::run_writer(pt::city(z, h), {{"d0", "0.02"}, {"fluid-box", "0,0,3.22,1,0.2"},
+                                               {"walls", "x- x+ y- y+"}, {"wall-top", "0.3"}},
+                              "tank.h5");
+    const auto ms = pt::spec(165, 54, d0, -0.04, -0.04);
+    auto fl = pt::by_column(run.p, cmd::kFluid, ms);
+    auto bc = pt::by_column(run.p, cmd::kBoundary, ms);
+    ASSERT_EQ(fl.misplaced + bc.misplaced, 0u);
+    std::size_t columns = 0;
+    for (std::size_t j = 0; j < 54; ++j)
+        for (std::size_t i = 0; i < 165; ++i) {
+            const bool in = i >= 2 && i < 163 && j >= 2 && j < 52;
+            EXPECT_EQ(fl.at(i, j).size(), in ? 10u : 0u) << i << "," << j;
+            EXPECT_NEAR(bc.at(i, j).front(), in ? -0.01 : 0.29, 1e-9) << i << "," << j;
+            columns += in && !fl.at(i, j).empty();
+        }
+    EXPECT_EQ(columns, 161u * 50u);
+    EXPECT_TRUE(run.report["particles"]["rounded"].empty()) << run.report["particles"]["rounded"].dump();
+    // The x- wall's inner column, at z = 0.09: its normal points into the tank, to the face at x = 0.
+    for (std::size_t q = 0; q < run.p.size(); ++q)
+        if (run.p.kind[q] == cmd::kBoundary && std::abs(run.p.x[q] + 0.01) < 1e-9 && std::abs(run.p.y[q] - 0.51) < 1e-9 &&
+            std::abs(run.p.z[q] - 0.09) < 1e-9) {
+            EXPECT_NEAR(run.p.normal_x[q], 0.01, 1e-7);
+            EXPECT_NEAR(run.p.normal_y[q], 0.0, 1e-7);
+            EXPECT_NEAR(run.p.normal_z[q], 0.0, 1e-7);
+        }
+    // Rounded: the extent 3.23 m long on a 3.3 m grid, the fluid box 1.228 m long.
+    cmd::GridLayer z2("elevation", pt::spec(165, 50, d0), 0.0f), h2("building_height", z2.spec, 0.0f);
+    auto r2 = pt::run_writer(pt::city(z2, h2), {{"d0", "0.02"}, {"extent", "0,0,3.23,1"},
+                                                 {"fluid-box", "0,0,1.228,1,0.2"}},
+                             "tank_rounded.h5");
+    const auto& rd = r2.report["particles"]["rounded"];
+    ASSERT_EQ(rd.size(), 2u) << rd.dump();
+    EXPECT_EQ(rd[0]["what"].get<std::string>(), "extent x");
+    EXPECT_NEAR(rd[0]["asked"][1].get<double>(), 3.23, 1e-9);
+    EXPECT_NEAR(rd[0]["made"][1].get<double>(), 3.22, 1e-9);
+    EXPECT_EQ(rd[1]["what"].get<std::string>(), "fluid 1 box x");
+    EXPECT_NEAR(rd[1]["made"][1].get<double>(), 1.22, 1e-9);
+    bool said = false;
+    for (const auto& l : r2.report["summary"])
+        said |= l.get<std::string>() ==
+                "particles: rounded to whole columns of d0 = 0.0200 m: extent x 0.000 .. 3.230 -> 0.000 .. 3.220 m; "
+                "fluid 1 box x 0.000 .. 1.228 -> 0.000 .. 1.220 m";
+    EXPECT_TRUE(said) << r2.report["summary"].dump();
 }
 
 TEST(ParticlesWriter, FluidNeverInsideABuilding) {
