@@ -32,8 +32,13 @@ if(TARGET cmdsolve AND TARGET cmdconvert AND TARGET cmd_solver_sph AND TARGET cm
     add_test(NAME physical_guard_no_tall_building_np_${np}
              COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_case.sh no-tall-building ${np}
                      ${CMAKE_CURRENT_BINARY_DIR}/no_tall_building_np_${np} --sph.time.end 1.2)
+    # (a) + (b) on a model cut through a building (periodic across the cut);
+    # the same with the cut side open as the old writer left it must fail (a).
+    add_test(NAME physical_cut_buildings_np_${np}
+             COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_case.sh cut-buildings ${np}
+                     ${CMAKE_CURRENT_BINARY_DIR}/cut_buildings_np_${np})
     set_tests_properties(physical_city_np_${np} physical_two_buildings_np_${np}
-                         physical_guard_no_tall_building_np_${np}
+                         physical_guard_no_tall_building_np_${np} physical_cut_buildings_np_${np}
                          PROPERTIES ENVIRONMENT "${_env}" TIMEOUT 600 PROCESSORS ${np} LABELS physical)
   endforeach()
 endif()

@@ -2,7 +2,7 @@
 // part 4; SPEC 12 "tsunami on a city"), and the CMD files of their cases.
 //
 //   physical-case make CASE --output CASE.cmd.h5 [--print-particle-options]
-//       CASE: city | two-buildings | paper-city. Writes the Common Modeling
+//       CASE: city | two-buildings | cut-buildings | paper-city. Writes the Common Modeling
 //       Data (grids elevation, building_height, building_id) with the core
 //       API; with --print-particle-options prints the `cmdconvert --to
 //       particles` options of the case (d0, n0, fluid box) on stdout instead
@@ -15,7 +15,8 @@
 //       (a) no fluid particle inside the solid: below the top of the ground
 //           or inside a building, where the solid is bounded by the centres
 //           of its boundary particles (the grids' column tops on the d0
-//           lattice), in any snapshot;
+//           lattice, less d0/2 in a model of particle schema 2), within the
+//           model's columns, in any snapshot;
 //       (b) mass: fluid ids are unique and a subset of the model's fluid; the
 //           fluid count of the last snapshot plus the report's
 //           sph.removed_fluid equals the model's, and so does the fluid mass
@@ -31,6 +32,11 @@
 //   physical-case strip-group MODEL.h5 OUT.h5 GROUP
 //       Copies a model without the boundary particles of GROUP (a building
 //       id), to show that check (a) fails when a building is missing.
+//   physical-case clip-edges MODEL.h5 OUT.h5
+//       Copies a model with each column's boundary particles cut to what the
+//       paper's rule with the neighbourhood clipped at the model's edge makes
+//       (the writer before issue 15 item 3: buildings cut by the extent open
+//       on the cut side), to show that check (a) fails then.
 //   physical-case tamper RUN OUT_RUN (drop | drop-and-count)
 //       Copies a run with one fluid particle deep inside the water deleted from
 //       the middle snapshot on (drop), and also added to the report's
@@ -191,6 +197,29 @@ CaseGrids make_two_buildings() {
     return c;
 }
 
+// A model cut out of a town through a building (issue 15 item 3): the grids
+// are 40 x 32 m, flat ground at z = 0, building 1 (8 m high) at x in
+// [12, 20), y in [0, 8) and building 2 (3 m) at x in [28, 34), y in [12, 18);
+// the model is --particles.extent 0,4,40,28, which cuts building 1 along
+// y = 4. A water mass 4 m deep over x in [0, 24) (all but building 1, whose
+// roof is above it) behind a wall outside the extent's x- side runs down the
+// strip, over building 2. The run is periodic across the strip (y), as a
+// section of a street grid is: the water at y = 28 stands against y = 4,
+// where building 1's cut side is. The writer must close
+// that side; an open shell there (the writer before issue 15 item 3, which
+// `physical-case clip-edges` reproduces) lets the water into the building.
+CaseGrids make_cut_buildings() {
+    CaseGrids c;
+    auto g = new_grids(c.data, 40, 32, 1.0);
+    put_building(g, 12, 0, 20, 8, 8.0, 1);
+    put_building(g, 28, 12, 34, 18, 3.0, 2);
+    c.particle_options = "--particles.d0 1 --particles.n0 2 --particles.extent=0,4,40,28 "
+                         "--particles.fluid-box=0,4,24,28,4 --particles.walls=x-";
+    c.summary = "cut-buildings: 40 x 32 m grids at d0 = 1 m, flat, the model y in [4, 28) cutting building 1 (8 m) "
+                "along y = 4, building 2 (3 m) whole, water 4 m deep over x in [0, 24) behind a wall";
+    return c;
+}
+
 // The paper's case (SPEC 9): an 800 x 600 m city at d0 = 1 m. Ground rising
 // inland at 2.34 % with 0.3 m swells along the coast; the water mass over the
 // first 300 m (the whole 600 m width) up to z = 10 m, 10 m deep at the sea
@@ -233,7 +262,7 @@ CaseGrids make_paper_city() {
 }
 
 int make(Args args) {
-    if (args.a.empty()) throw cmd::OptionError("make: which case? (city, two-buildings, paper-city)");
+    if (args.a.empty()) throw cmd::OptionError("make: which case? (city, two-buildings, cut-buildings, paper-city)");
     const std::string which = args.a.front();
     args.a.erase(args.a.begin());
     const std::string out = args.take("--output");
@@ -242,9 +271,10 @@ int make(Args args) {
     if (out.empty()) throw cmd::OptionError("make: --output CASE.cmd.h5 is required");
     CaseGrids c = which == "city"            ? make_city()
                   : which == "two-buildings" ? make_two_buildings()
+                  : which == "cut-buildings" ? make_cut_buildings()
                   : which == "paper-city"    ? make_paper_city()
                                              : throw cmd::OptionError("make: unknown case '" + which +
-                                                                      "' (city, two-buildings, paper-city)");
+                                                                      "' (city, two-buildings, cut-buildings, paper-city)");
     c.data.meta.provenance.push_back({"generated", "physical-case make " + which, ""});
     cmd::write_cmd_file(c.data, out);
     if (print_opts) std::cout << c.particle_options << "\n";
@@ -270,7 +300,7 @@ struct Solid {
     };
     std::map<int, Box> box;
 
-    Solid(const cmd::Dataset& d, double below) {
+    Solid(const cmd::Dataset& d, double below, const cmd::ParticleData& model) {
         auto need = [&](const char* n) -> const cmd::GridLayer& {
             auto it = d.grids.find(n);
             if (it == d.grids.end()) throw cmd::InputError(std::string("CMD file has no '") + n + "' grid");
@@ -297,12 +327,33 @@ struct Solid {
                     roof[building[k]] = std::max(roof[building[k]], top[k]);
                 }
             }
+        crop_to(model);
+    }
+    // The grid's columns that are columns of the model: [ci0, ci1) x [cj0, cj1)
+    // (a model cut out of the grid by --particles.extent has nothing beyond
+    // its extent, so the grid there says nothing about it).
+    long ci0 = 0, ci1 = 0, cj0 = 0, cj1 = 0;
+    void crop_to(const cmd::ParticleData& model) {
+        double xmin = 1e300, xmax = -1e300, ymin = 1e300, ymax = -1e300;
+        for (std::size_t i = 0; i < model.size(); ++i)
+            if (model.kind[i] == cmd::kBoundary) {
+                xmin = std::min(xmin, model.x[i]), xmax = std::max(xmax, model.x[i]);
+                ymin = std::min(ymin, model.y[i]), ymax = std::max(ymax, model.y[i]);
+            }
+        auto col = [](double v, double o, double d) { return static_cast<long>(std::floor((v - o) / d)); };
+        ci0 = std::max(0L, col(xmin, s.x0, s.dx)), ci1 = std::min(static_cast<long>(s.nx), col(xmax, s.x0, s.dx) + 1);
+        cj0 = std::max(0L, col(ymin, s.y0, s.dy)), cj1 = std::min(static_cast<long>(s.ny), col(ymax, s.y0, s.dy) + 1);
+    }
+    // The four columns around (x, y) are all columns of the model: their lower-left index, or false.
+    bool around(double x, double y, long& i0, long& j0) const {
+        i0 = static_cast<long>(std::floor((x - s.x0) / s.dx - 0.5));
+        j0 = static_cast<long>(std::floor((y - s.y0) / s.dy - 0.5));
+        return i0 >= ci0 && j0 >= cj0 && i0 + 1 < ci1 && j0 + 1 < cj1;
     }
     // -1: not inside; 0: inside the ground (or a wall, or several buildings); B: inside building B.
     int inside(double x, double y, double z) const {
-        const double fi = (x - s.x0) / s.dx - 0.5, fj = (y - s.y0) / s.dy - 0.5;
-        const long i0 = static_cast<long>(std::floor(fi)), j0 = static_cast<long>(std::floor(fj));
-        if (i0 < 0 || j0 < 0 || i0 + 1 >= static_cast<long>(s.nx) || j0 + 1 >= static_cast<long>(s.ny)) return -1;
+        long i0 = 0, j0 = 0;
+        if (!around(x, y, i0, j0)) return -1;
         double tmin = 1e300;
         int b = -2;
         for (long j = j0; j <= j0 + 1; ++j)
@@ -364,7 +415,7 @@ int check(Args args) {
 
     cmd::ParticleAttributes mattr;
     const cmd::ParticleData model = cmd::read_particle_file(model_path, &mattr);
-    const Solid solid(cmd::read_cmd_file(cmd_path), mattr.schema_version >= 2 ? 0.5 * mattr.d0 : 0.0);
+    const Solid solid(cmd::read_cmd_file(cmd_path), mattr.schema_version >= 2 ? 0.5 * mattr.d0 : 0.0, model);
     const nlohmann::json rep = read_json(run / "report.json");
     const auto& sph = rep.at("sph");
     const double d0 = mattr.d0;
@@ -508,9 +559,8 @@ int check(Args args) {
                                        (b > 0 ? " inside building " + std::to_string(b) : " inside the ground");
                 }
                 // Closest approach from above to the column tops around it (info).
-                const double fi = (p.x[i] - solid.s.x0) / d0 - 0.5, fj = (p.y[i] - solid.s.y0) / d0 - 0.5;
-                const long i0 = static_cast<long>(std::floor(fi)), j0 = static_cast<long>(std::floor(fj));
-                if (i0 >= 0 && j0 >= 0 && i0 + 1 < static_cast<long>(solid.s.nx) && j0 + 1 < static_cast<long>(solid.s.ny)) {
+                long i0 = 0, j0 = 0;
+                if (solid.around(p.x[i], p.y[i], i0, j0)) {
                     double tmin = 1e300;
                     for (long j = j0; j <= j0 + 1; ++j)
                         for (long ii = i0; ii <= i0 + 1; ++ii)
@@ -686,6 +736,67 @@ int strip_group(Args args) {
     return 0;
 }
 
+// The model as the particles writer made it before issue 15 item 3: each
+// column keeps, from the top, the boundary particles of the paper's rule with
+// the neighbourhood clipped at the model's edge (nothing beyond it), so that a
+// building cut by the extent is an open shell on the cut side. The columns'
+// tops come from the model's own top particles (schema 2: + d0/2), the edge
+// from its boundary particles' extent; every other particle is kept.
+int clip_edges(Args args) {
+    if (args.a.size() != 2) throw cmd::OptionError("clip-edges MODEL.h5 OUT.h5");
+    cmd::ParticleAttributes at;
+    const auto p = cmd::read_particle_file(args.a[0], &at);
+    if (at.schema_version < 2) throw cmd::InputError(args.a[0] + ": clip-edges needs a model of particle schema 2");
+    const double d0 = at.d0;
+    double xmin = 1e300, ymin = 1e300, xmax = -1e300, ymax = -1e300;
+    for (std::size_t i = 0; i < p.size(); ++i)
+        if (p.kind[i] == cmd::kBoundary) {
+            xmin = std::min(xmin, p.x[i]), xmax = std::max(xmax, p.x[i]);
+            ymin = std::min(ymin, p.y[i]), ymax = std::max(ymax, p.y[i]);
+        }
+    const long nx = std::lround((xmax - xmin) / d0) + 1, ny = std::lround((ymax - ymin) / d0) + 1;
+    auto col = [&](std::size_t i) {
+        return std::lround((p.y[i] - ymin) / d0) * nx + std::lround((p.x[i] - xmin) / d0);
+    };
+    std::vector<double> top(static_cast<std::size_t>(nx * ny), -1e300);
+    for (std::size_t i = 0; i < p.size(); ++i)
+        if (p.kind[i] == cmd::kBoundary) {
+            auto& t = top[static_cast<std::size_t>(col(i))];
+            t = std::max(t, p.z[i] + 0.5 * d0);
+        }
+    const long r = at.n0;
+    std::vector<double> keep_from(top.size());  // the lowest particle centre a column keeps
+    for (long j = 0; j < ny; ++j)
+        for (long i = 0; i < nx; ++i) {
+            double m = 1e300;
+            for (long jj = std::max(0L, j - r); jj <= std::min(ny - 1, j + r); ++jj)
+                for (long ii = std::max(0L, i - r); ii <= std::min(nx - 1, i + r); ++ii)
+                    m = std::min(m, top[static_cast<std::size_t>(jj * nx + ii)]);
+            const double Z = top[static_cast<std::size_t>(j * nx + i)];
+            const double A = std::floor((Z - m) / d0 + 0.5) + (r - 1);
+            keep_from[static_cast<std::size_t>(j * nx + i)] = Z - (A + 0.5) * d0;
+        }
+    cmd::ParticleData q;
+    std::size_t removed = 0;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+        if (p.kind[i] == cmd::kBoundary && p.z[i] < keep_from[static_cast<std::size_t>(col(i))] - 1e-6 * d0) {
+            ++removed;
+            continue;
+        }
+        q.push(p.x[i], p.y[i], p.z[i], p.kind[i], p.id[i], p.group[i]);
+        if (p.has_normals()) {
+            q.normal_x.push_back(p.normal_x[i]);
+            q.normal_y.push_back(p.normal_y[i]);
+            q.normal_z.push_back(p.normal_z[i]);
+        }
+    }
+    cmd::write_particle_file(args.a[1], q, at);
+    std::cout << "physical-case: removed " << removed
+              << " boundary particles that the neighbourhood clipped at the model's edge would not make -> " << args.a[1]
+              << "\n";
+    return 0;
+}
+
 int tamper(Args args) {
     if (args.a.size() != 3 || (args.a[2] != "drop" && args.a[2] != "drop-and-count"))
         throw cmd::OptionError("tamper RUN OUT_RUN drop|drop-and-count");
@@ -755,10 +866,12 @@ int tamper(Args args) {
 int run(int argc, char** argv) {
     Args a{std::vector<std::string>(argv + 1, argv + argc)};
     if (a.a.empty() || a.a[0] == "--help" || a.a[0] == "-h") {
-        std::cout << "physical-case make city|two-buildings|paper-city --output CASE.cmd.h5 [--print-particle-options]\n"
+        std::cout << "physical-case make city|two-buildings|cut-buildings|paper-city --output CASE.cmd.h5 "
+                     "[--print-particle-options]\n"
                      "physical-case check --cmd CASE.cmd.h5 --model MODEL.h5 --run RUN [--over ID] [--around ID]"
                      " [--min-over N] [--min-behind N] [--min-snapshots N]\n"
                      "physical-case strip-group MODEL.h5 OUT.h5 GROUP\n"
+                     "physical-case clip-edges MODEL.h5 OUT.h5\n"
                      "physical-case tamper RUN OUT_RUN drop|drop-and-count\n";
         return a.a.empty() ? 2 : 0;
     }
@@ -767,8 +880,9 @@ int run(int argc, char** argv) {
     if (what == "make") return make(a);
     if (what == "check") return check(a);
     if (what == "strip-group") return strip_group(a);
+    if (what == "clip-edges") return clip_edges(a);
     if (what == "tamper") return tamper(a);
-    throw cmd::OptionError("unknown command '" + what + "' (make, check, strip-group, tamper)");
+    throw cmd::OptionError("unknown command '" + what + "' (make, check, strip-group, clip-edges, tamper)");
 }
 
 }  // namespace

@@ -15,6 +15,11 @@
 #       the two-building case with the tall building's boundary particles
 #       taken out of the model (the CMD file still has it): check (a) must
 #       fail, naming building 2.
+#   run_case.sh cut-buildings RANKS WORKDIR
+#       checks (a) and (b) on a model cut out of the grids through building 1,
+#       periodic across the cut; then the same model with the cut side left
+#       open as the writer before issue 15 item 3 made it (physical-case
+#       clip-edges): check (a) must fail, naming building 1.
 # PHYSICAL_KEEP=1 keeps the snapshots (otherwise deleted when the test passes).
 # Extra cmdsolve options (e.g. --sph.time.end 1) may follow WORKDIR.
 set -u
@@ -30,6 +35,7 @@ done
 case $what in
   city) gen=city ini=city.ini ;;
   two-buildings | no-tall-building) gen=two-buildings ini=two_buildings.ini ;;
+  cut-buildings) gen=cut-buildings ini=cut_buildings.ini ;;
   *) fail "unknown case '$what'" ;;
 esac
 
@@ -81,6 +87,20 @@ case $what in
       fail "check (a) did not name building 2"
     grep -q '^FAILED: 1 check' "$work/check.out" || fail "checks other than (a) failed"
     echo "control: with building 2's boundary particles removed, check (a) fails naming building 2"
+    ;;
+  cut-buildings)
+    check --run "$work/run" || fail "physical checks"
+    # Control: the cut side open, as the writer left it before; the water must get into building 1.
+    "$PHYSICAL_CASE" clip-edges "$work/model.h5" "$work/model-open.h5" || fail "clip-edges"
+    "$MPIEXEC" -np "$ranks" --oversubscribe "$CMDSOLVE" --solver sph --model "$work/model-open.h5" \
+        --case "$here/$ini" --output "$work/run-open" "$@" >"$work/run-open.out" || { cat "$work/run-open.out"; fail "cmdsolve (open shell) exit"; }
+    "$PHYSICAL_CASE" check --cmd "$work/case.cmd.h5" --model "$work/model-open.h5" --run "$work/run-open" >"$work/check-open.out" &&
+      { cat "$work/check-open.out"; fail "water in the open shell of the cut building went unnoticed"; }
+    grep '^FAIL' "$work/check-open.out"
+    grep -q '^FAIL (a) no fluid particle inside.*inside building 1' "$work/check-open.out" ||
+      { cat "$work/check-open.out"; fail "check (a) did not name building 1 with its cut side open"; }
+    echo "control: with building 1's cut side open (the writer before issue 15 item 3), check (a) fails naming building 1"
+    [ "${PHYSICAL_KEEP:-0}" = 1 ] || rm -rf "$work/run-open/snapshots" "$work/run-open/snapshots.xmf"
     ;;
 esac
 [ "${PHYSICAL_KEEP:-0}" = 1 ] || rm -rf "$work/run/snapshots" "$work/run/snapshots.xmf"

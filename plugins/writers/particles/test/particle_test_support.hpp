@@ -151,10 +151,12 @@ inline std::size_t count_kind(const cmd::ParticleData& p, std::uint8_t kind) {
     return static_cast<std::size_t>(std::count(p.kind.begin(), p.kind.end(), kind));
 }
 
-// The paper's rule evaluated directly, point by point, with the
-// neighbourhood clipped to the grid: the heights of every boundary particle
-// of column (i, j), from the top. Heights are surfaces (particle schema 2):
-// the top particle stands d0/2 below Z = z + h.
+// The paper's rule evaluated directly, point by point: the heights of every
+// boundary particle of column (i, j), from the top. Heights are surfaces
+// (particle schema 2): the top particle stands d0/2 below Z = z + h. The
+// neighbourhood reaches beyond the grid, where the nearest edge column's
+// ground z (without its building) continues outwards, so that buildings cut
+// by the model's edge are closed.
 inline std::vector<std::vector<double>> brute_force_boundary(const cmd::GridLayer& z, const cmd::GridLayer& h,
                                                              double d0, int n0) {
     const auto nx = static_cast<long>(z.spec.nx), ny = static_cast<long>(z.spec.ny);
@@ -167,8 +169,12 @@ inline std::vector<std::vector<double>> brute_force_boundary(const cmd::GridLaye
         for (long i = 0; i < nx; ++i) {
             double m = INFINITY;
             for (long jj = j - n0; jj <= j + n0; ++jj)
-                for (long ii = i - n0; ii <= i + n0; ++ii)
-                    if (ii >= 0 && jj >= 0 && ii < nx && jj < ny) m = std::min(m, Z(ii, jj));
+                for (long ii = i - n0; ii <= i + n0; ++ii) {
+                    const bool in = ii >= 0 && jj >= 0 && ii < nx && jj < ny;
+                    const auto ci = static_cast<std::size_t>(std::clamp(ii, 0L, nx - 1));
+                    const auto cj = static_cast<std::size_t>(std::clamp(jj, 0L, ny - 1));
+                    m = std::min(m, in ? Z(ii, jj) : static_cast<double>(z.at(ci, cj)));
+                }
             const long A = static_cast<long>(std::floor((Z(i, j) - m) / d0 + 0.5)) + (n0 - 1);
             for (long a = 0; a <= A; ++a)
                 out[static_cast<std::size_t>(j * nx + i)].push_back(Z(i, j) - (static_cast<double>(a) + 0.5) * d0);

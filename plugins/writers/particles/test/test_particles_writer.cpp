@@ -139,18 +139,43 @@ TEST(ParticlesWriter, BoxBuildingWallsAreN0Thick) {
     }
 }
 
-// The neighbourhood is clipped at the model edge: a building on the edge gets
-// no wall facing out of the model (there is nothing outside to hold back).
-TEST(ParticlesWriter, NeighbourhoodIsClippedAtTheModelEdge) {
+// A building cut by the model's edge is closed there (issue 15 item 3):
+// beyond the edge the ground continues, the building does not, so the cut
+// side gets a wall n0 thick down to the ground's lowest layer like any other
+// side (the old writer clipped the neighbourhood and left it an open shell).
+// Building columns [0, 8) x [0, 6) of a 20 x 6 model: it is cut on x-, y-
+// and y+; only columns [2, 6) x [2, 4) are more than n0 from the ground.
+TEST(ParticlesWriter, BuildingsCutByTheExtentAreClosed) {
     const int n0 = 2;
-    BoxCity c(20, 6, 1.0, 0.0f, 0, 8, 0, 6, 5.0f);  // building spans the full y range and touches x = 0
+    BoxCity c(20, 6, 1.0, 0.0f, 0, 8, 0, 6, 5.0f);
     auto run = pt::run_writer(pt::city(c.z, c.h), {{"d0", "1"}, {"n0", "2"}}, "edge.h5");
     auto cols = pt::by_column(run.p, cmd::kBoundary, c.z.spec);
     for (std::size_t j = 0; j < 6; ++j)
         for (std::size_t i = 0; i < 20; ++i) {
-            std::size_t want = i < 8 ? (i >= 8 - n0 ? 5 + n0 : n0) : n0;
+            const bool interior = i >= 2 && i < 6 && j >= 2 && j < 4;
+            const std::size_t want = i < 8 ? (interior ? n0 : 5 + n0) : n0;
             EXPECT_EQ(cols.at(i, j).size(), want) << i << "," << j;
         }
+    // Cut through the middle of a building by --particles.extent: the same.
+    BoxCity big(30, 20, 1.0, 0.0f, 5, 15, 5, 15, 6.0f);
+    auto cut = pt::run_writer(pt::city(big.z, big.h), {{"d0", "1"}, {"extent", "10,0,30,20"}}, "cut.h5");
+    auto cc = pt::by_column(cut.p, cmd::kBoundary, pt::spec(20, 20, 1.0, 10, 0));
+    for (std::size_t j = 5; j < 15; ++j) {
+        EXPECT_EQ(cc.at(0, j).size(), 6u + n0) << "the cut side's wall, row " << j;
+        EXPECT_EQ(cc.at(1, j).size(), 6u + n0) << "the cut side's wall, row " << j;
+        EXPECT_NEAR(cc.at(0, j).back(), -1.5, kTol) << "down to the ground's lowest layer";
+    }
+    EXPECT_EQ(cc.at(2, 10).size(), static_cast<std::size_t>(n0)) << "the interior has the roof only";
+    // The cut side's wall faces out of the model: its normals point to -x.
+    std::size_t seen = 0;
+    for (std::size_t q = 0; q < cut.p.size(); ++q)
+        if (cut.p.kind[q] == cmd::kBoundary && std::abs(cut.p.x[q] - 10.5) < 1e-9 && std::abs(cut.p.y[q] - 10.5) < 1e-9 &&
+            std::abs(cut.p.z[q] - 2.5) < 1e-9) {
+            EXPECT_NEAR(cut.p.normal_x[q], -0.5, 1e-7);
+            EXPECT_NEAR(cut.p.normal_z[q], 0.0, 1e-7);
+            ++seen;
+        }
+    EXPECT_EQ(seen, 1u);
 }
 
 TEST(ParticlesWriter, FluidBoxFillsLatticeUpToTheSurface) {
@@ -626,7 +651,7 @@ void expect_vec(const pt::Vec3& got, double x, double y, double z, const std::st
 
 // Random grids with buildings (strips of one column included): every normal
 // equals the brute-force nearest point of the fluid side over the whole
-// solid, the model's edge columns continuing outwards.
+// solid, the model's edge columns' ground continuing outwards.
 TEST(ParticlesWriterNormals, RandomGridsMatchBruteForce) {
     std::mt19937 rng(16);
     std::uniform_real_distribution<float> ground(0.0f, 4.0f), height(0.0f, 9.0f), coin(0.0f, 1.0f);
@@ -644,9 +669,8 @@ TEST(ParticlesWriterNormals, RandomGridsMatchBruteForce) {
                                   {{"d0", std::to_string(d0)}, {"n0", std::to_string(n0)},
                                    {"fluid-box", "-20,35,-10,45,12"}},
                                   "normals_random.h5");
-        auto beyond = [&](std::size_t i, std::size_t j) {
-            return static_cast<double>(z.at(i, j)) + static_cast<double>(h.at(i, j));
-        };
+        // Beyond the edge the edge columns' ground continues (not their buildings).
+        auto beyond = [&](std::size_t i, std::size_t j) { return static_cast<double>(z.at(i, j)); };
         expect_normals_match_brute_force(run, z, h, beyond, "trial " + std::to_string(trial));
     }
 }
