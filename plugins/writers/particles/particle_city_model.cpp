@@ -175,9 +175,12 @@ ModelGrid make_model_grid(const Dataset& data, double d0, const std::optional<Ex
     if (!(d0 > 0) || !std::isfinite(d0)) throw OptionError("particles.d0: must be a positive number, not " + num(d0));
     auto id_it = data.grids.find("building_id");
     const GridLayer* ids = id_it == data.grids.end() ? nullptr : &id_it->second;
+    auto src_it = data.grids.find("elevation_source");
+    const GridLayer* src = src_it == data.grids.end() ? nullptr : &src_it->second;
     check_layer(elev);
     check_layer(height);
     if (ids) check_layer(*ids);
+    if (src) check_layer(*src);
 
     Extent e = extent.value_or(Extent{elev.spec.x0, elev.spec.y0, elev.spec.x1(), elev.spec.y1()});
     if (!std::isfinite(e.xmin) || !std::isfinite(e.ymin) || !std::isfinite(e.xmax) || !std::isfinite(e.ymax) ||
@@ -186,6 +189,7 @@ ModelGrid make_model_grid(const Dataset& data, double d0, const std::optional<Ex
     check_covers(elev, e);
     check_covers(height, e);
     if (ids) check_covers(*ids, e);
+    if (src) check_covers(*src, e);
 
     // Whole d0 cells inside the extent, from its south-west corner.
     double fx = (e.xmax - e.xmin) / d0, fy = (e.ymax - e.ymin) / d0;
@@ -216,6 +220,17 @@ ModelGrid make_model_grid(const Dataset& data, double d0, const std::optional<Ex
         check_values(b, g.spec, ids->name, "has nodata, NaN, a negative or non-integer id",
                      [](double v) { return !(v >= 0) || v > 2147483647.0 || v != std::round(v); });
         for (std::size_t k = 0; k < b.size(); ++k) g.building[k] = static_cast<std::int32_t>(b[k]);
+    }
+    if (src) {
+        // Where the elevation comes from (issue 18 item 7): code 0, no data,
+        // is an error like nodata; the others are kept for the report.
+        std::vector<double> c = resample(*src, g.spec, Resampling::Nearest);
+        check_values(c, g.spec, src->name, "has nodata, NaN or a code other than 0 .. 4",
+                     [](double v) { return !(v >= 0 && v <= 4) || v != std::round(v); });
+        check_values(c, g.spec, src->name, "says there is no elevation data (code 0)",
+                     [](double v) { return v == kSourceNoData; });
+        g.source.resize(c.size());
+        for (std::size_t k = 0; k < c.size(); ++k) g.source[k] = static_cast<std::uint8_t>(c[k]);
     }
     return g;
 }

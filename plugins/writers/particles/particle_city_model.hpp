@@ -62,13 +62,14 @@ struct ModelGrid {
 };
 
 // Builds the ModelGrid from the dataset's `elevation`, `building_height` and
-// (optional) `building_id` grids over `extent` (default: the elevation
-// grid). Cells are copied when the input already lies on the d0 lattice;
+// (optional) `building_id` and `elevation_source` grids over `extent`
+// (default: the elevation grid). Cells are copied when the input already lies on the d0 lattice;
 // otherwise elevation is interpolated bilinearly between cell centres and
 // building height and id are taken from the nearest cell (heights must not
-// be smeared across a wall). Throws InputError for a missing grid, nodata or
-// NaN inside the extent, a negative height, or an extent the grids do not
-// cover; OptionError for a bad d0 or extent.
+// be smeared across a wall; the source codes likewise). Throws InputError for
+// a missing grid, nodata or NaN inside the extent, a negative height, an
+// elevation_source of code 0 (no data) or not a code, or an extent the grids
+// do not cover; OptionError for a bad d0 or extent.
 ModelGrid make_model_grid(const Dataset& data, double d0, const std::optional<Extent>& extent);
 
 // Side walls (beyond the paper): `thickness` columns of ground at `top`

@@ -232,6 +232,43 @@ private:
             compare("fluid " + std::to_string(k + 1) + " box y", b.ymin, b.ymax, m.ymin, m.ymax);
         }
         r["rounded"] = rounded;
+        // Particles on an invented ground (issue 18 item 7): columns of the
+        // extent whose elevation was extrapolated beyond the data (code 2) or
+        // is a water level with the depth unknown (code 3).
+        std::vector<std::string> warnings;
+        if (!grid.source.empty()) {
+            std::size_t per_code[5] = {0, 0, 0, 0, 0}, wet[5] = {0, 0, 0, 0, 0}, all = 0;
+            for (std::size_t j = grid.j0; j < grid.j1; ++j)
+                for (std::size_t i = grid.i0; i < grid.i1; ++i) {
+                    const std::size_t k = j * grid.spec.nx + i;
+                    const std::uint8_t c = grid.source[k];
+                    ++all;
+                    ++per_code[c];
+                    if (fcols.count[k] > 0) ++wet[c];
+                }
+            auto share = [&](std::size_t m) { return all ? 100.0 * static_cast<double>(m) / static_cast<double>(all) : 0.0; };
+            nlohmann::json es = {{"columns", all}};
+            const char* names[5] = {"no_data", "data", "extrapolated", "water_level_only", "bathymetry"};
+            for (int c = 1; c <= 4; ++c)
+                es[names[c]] = {{"code", c}, {"columns", per_code[c]}, {"share_percent", share(per_code[c])},
+                                {"fluid_columns", wet[c]}};
+            r["elevation_source"] = es;
+            if (per_code[kSourceExtrapolated] + per_code[kSourceWaterLevel] > 0) {
+                std::string what;
+                auto part = [&](int c, const char* text) {
+                    if (!per_code[c]) return;
+                    what += (what.empty() ? "" : " and ") + with_commas(per_code[c]) + " (" + fixed(share(per_code[c]), 1) +
+                            " %) on " + text + " (elevation_source " + std::to_string(c) + ", " +
+                            with_commas(wet[c]) + " with fluid)";
+                };
+                part(kSourceExtrapolated, "elevation extrapolated beyond the data");
+                part(kSourceWaterLevel, "sea or water whose level is known but not its depth");
+                warnings.push_back("particles: warning: of the model's " + with_commas(all) + " columns, " + what +
+                                   ": their boundary particles stand on an invented ground; check the model there, or "
+                                   "give an extent without them or bathymetry");
+            }
+        }
+        r["warnings"] = warnings;
         r["bounds"] = {{"xmin", lo[0]}, {"ymin", lo[1]}, {"zmin", lo[2]},
                        {"xmax", hi[0]}, {"ymax", hi[1]}, {"zmax", hi[2]}};
         r["grid"] = {{"nx", grid.spec.nx}, {"ny", grid.spec.ny}, {"x0", grid.spec.x0}, {"y0", grid.spec.y0},
@@ -291,6 +328,7 @@ private:
                        " fluid = " + with_commas(n) + " particles (d0 " + fixed(d0, 3) + " m, n0 " +
                        std::to_string(n0_) + ", " + std::to_string(grid.spec.nx) + " x " +
                        std::to_string(grid.spec.ny) + " columns" + (grid.resampled ? ", resampled" : "") + ")");
+        for (const auto& w : warnings) ctx.report.say(w);
         if (!walls_line.empty()) ctx.report.say(walls_line);
         if (!rounded_text.empty())
             ctx.report.say("particles: rounded to whole columns of d0 = " + fixed(d0, length_digits(d0) + 1) +

@@ -871,3 +871,60 @@ TEST(ParticlesWriterWater, SlopeUnderOneSurface) {
     EXPECT_EQ(r["layers"]["min"].get<std::size_t>(), 0u);  // the shallow columns up the slope
     EXPECT_EQ(r["layers"]["max"].get<std::size_t>(), 4u);
 }
+
+// ------------------------------------------------------------------ elevation_source
+
+// A hand-made elevation_source grid (issue 18 item 7): 10 x 10 columns, code 2
+// (extrapolated) on x < 2, y < 8; code 3 (water level, depth unknown) on
+// y >= 8; code 4 (bathymetry) on x >= 8, y < 8; the rest 1. Water over
+// x < 5. One warning line with the counts and shares (walls outside the
+// extent not counted); code 0 inside the extent is an error, outside it not.
+TEST(ParticlesWriterSource, WarnsOnInventedGroundAndRefusesNoData) {
+    cmd::GridLayer z("elevation", pt::spec(10, 10, 1.0), 0.0f), h("building_height", z.spec, 0.0f);
+    cmd::GridLayer src("elevation_source", z.spec, 1.0f);
+    for (std::size_t j = 0; j < 10; ++j)
+        for (std::size_t i = 0; i < 10; ++i)
+            src.at(i, j) = j >= 8 ? 3.0f : (i < 2 ? 2.0f : (i >= 8 ? 4.0f : 1.0f));
+    auto data = pt::city(z, h);
+    data.grids["elevation_source"] = src;
+    auto run = pt::run_writer(data, {{"d0", "1"}, {"fluid-box", "0,0,5,10,3"}, {"walls", "x- y-"}}, "source.h5");
+    const auto& es = run.report["particles"]["elevation_source"];
+    EXPECT_EQ(es["columns"].get<std::size_t>(), 100u);
+    EXPECT_EQ(es["extrapolated"]["columns"].get<std::size_t>(), 16u);
+    EXPECT_NEAR(es["extrapolated"]["share_percent"].get<double>(), 16.0, 1e-9);
+    EXPECT_EQ(es["extrapolated"]["fluid_columns"].get<std::size_t>(), 16u);
+    EXPECT_EQ(es["water_level_only"]["columns"].get<std::size_t>(), 20u);
+    EXPECT_EQ(es["water_level_only"]["fluid_columns"].get<std::size_t>(), 10u);
+    EXPECT_EQ(es["bathymetry"]["columns"].get<std::size_t>(), 16u);
+    EXPECT_EQ(es["data"]["columns"].get<std::size_t>(), 48u);
+    const std::string want =
+        "particles: warning: of the model's 100 columns, 16 (16.0 %) on elevation extrapolated beyond the data "
+        "(elevation_source 2, 16 with fluid) and 20 (20.0 %) on sea or water whose level is known but not its depth "
+        "(elevation_source 3, 10 with fluid): their boundary particles stand on an invented ground; check the model "
+        "there, or give an extent without them or bathymetry";
+    ASSERT_EQ(run.report["particles"]["warnings"].size(), 1u);
+    EXPECT_EQ(run.report["particles"]["warnings"][0].get<std::string>(), want);
+    bool said = false;
+    for (const auto& l : run.report["summary"]) said |= l.get<std::string>() == want;
+    EXPECT_TRUE(said);
+    // Only data and bathymetry: no warning.
+    auto clean = data;
+    for (auto& v : clean.grids["elevation_source"].values) v = v == 4.0f ? 4.0f : 1.0f;
+    auto quiet = pt::run_writer(clean, {{"d0", "1"}}, "source_clean.h5");
+    EXPECT_TRUE(quiet.report["particles"]["warnings"].empty());
+    // Code 0 inside the extent: an error naming the layer, the count and the first column; outside it: fine.
+    auto hole = data;
+    hole.grids["elevation_source"].at(6, 2) = 0.0f;
+    const std::string msg = pt::write_error(hole, {{"d0", "1"}}, pt::scratch("source_hole.h5"));
+    EXPECT_NE(msg.find("grid layer 'elevation_source' says there is no elevation data (code 0) at 1 particle columns "
+                       "inside the model extent, first at (6.5, 2.5)"),
+              std::string::npos) << msg;
+    EXPECT_FALSE(std::filesystem::exists(pt::scratch("source_hole.h5")));
+    auto ok = pt::run_writer(hole, {{"d0", "1"}, {"extent", "0,3,10,10"}}, "source_cropped.h5");
+    EXPECT_EQ(ok.report["particles"]["elevation_source"]["columns"].get<std::size_t>(), 70u);
+    // Not a code.
+    auto bad = data;
+    bad.grids["elevation_source"].at(1, 1) = 7.0f;
+    EXPECT_NE(pt::write_error(bad, {{"d0", "1"}}, pt::scratch("source_bad.h5")).find("a code other than 0 .. 4"),
+              std::string::npos);
+}
