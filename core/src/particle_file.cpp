@@ -150,10 +150,18 @@ static void check_fields(const fs::path& path, const ParticleData& p, const Part
                     std::to_string(a.schema_version));
 }
 
-void write_particle_file(const fs::path& path, const ParticleData& p, const ParticleAttributes& a) {
+void write_particle_file(const fs::path& path, const ParticleData& p, const ParticleAttributes& a,
+                         const std::function<void(double)>& progress) {
     const std::size_t n = p.size();
     check_fields(path, p, a);
     const bool sf = p.has_solver_fields(), nm = p.has_normals();
+    // Bytes a particle takes in the file, for the share written.
+    const double per = 24 + 1 + 8 + 4 + 4 + (nm ? 12 : 0) + (sf ? 40 : 0);
+    double done = 0;
+    auto wrote = [&](double bytes) {
+        done += bytes;
+        if (progress) progress(std::min(1.0, done / per));
+    };
     AtomicOutput out;
     auto tmp = out.add(path);
     auto xmf_tmp = out.add(fs::path(path.string() + ".xmf"));
@@ -162,17 +170,24 @@ void write_particle_file(const fs::path& path, const ParticleData& p, const Part
         write_attributes(f, a);
         h5::Handle g = h5::create_group(f, "particles");
         h5::write(g, "position", interleave(p.x, p.y, p.z), 3);
+        wrote(24);
         h5::write(g, "kind", p.kind);
         h5::write(g, "id", p.id);
         h5::write(g, "group", p.group);
-        if (nm) h5::write(g, "normal", interleave_float(p.normal_x, p.normal_y, p.normal_z), 3);
+        wrote(13);
+        if (nm) {
+            h5::write(g, "normal", interleave_float(p.normal_x, p.normal_y, p.normal_z), 3);
+            wrote(12);
+        }
         if (sf) {
             h5::write(g, "velocity", interleave(p.vx, p.vy, p.vz), 3);
             h5::write(g, "density", p.density);
             h5::write(g, "pressure", p.pressure);
+            wrote(40);
         }
         h5::write_iota(g, kConnectivity, n);
         if (H5Fflush(f, H5F_SCOPE_GLOBAL) < 0) throw Error(path.string() + ": cannot write");
+        wrote(4);
     }
     {
         std::ofstream xf(xmf_tmp);

@@ -200,3 +200,18 @@ TEST(ParticleFile, NewerSchemaIsRefused) {
                   std::string::npos) << e.what();
     }
 }
+
+// The write tells its progress: shares after each dataset, increasing, ending at 1.
+TEST(ParticleFile, WriteReportsItsProgress) {
+    TempDir t;
+    ParticleData p;
+    for (int i = 0; i < 100; ++i) {
+        p.push(i, 0, 0, kBoundary, i, 0);
+        p.normal_x.push_back(0), p.normal_y.push_back(0), p.normal_z.push_back(0.5);
+    }
+    std::vector<double> seen;
+    write_particle_file(t / "p.h5", p, {}, [&](double s) { seen.push_back(s); });
+    ASSERT_GE(seen.size(), 3u);
+    for (std::size_t k = 1; k < seen.size(); ++k) EXPECT_LT(seen[k - 1], seen[k]);
+    EXPECT_DOUBLE_EQ(seen.back(), 1.0);
+}

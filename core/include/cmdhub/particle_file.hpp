@@ -5,6 +5,7 @@
 // so that ParaView opens it.
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -61,8 +62,10 @@ struct ParticleAttributes {
 };
 
 // Writes `path` and `path.xmf` atomically. Throws Error on failure.
+// `progress`, when given, is told the share written (0 .. 1) after each
+// dataset, by bytes.
 void write_particle_file(const std::filesystem::path& path, const ParticleData& p,
-                         const ParticleAttributes& a);
+                         const ParticleAttributes& a, const std::function<void(double)>& progress = {});
 // Reads every field present. Throws InputError naming the file and problem.
 ParticleData read_particle_file(const std::filesystem::path& path, ParticleAttributes* a = nullptr);
 // Rows [begin, begin + count) only (one rank's share); the file's particle

@@ -157,8 +157,13 @@ private:
         p.normal_y.reserve(n);
         p.normal_z.reserve(n);
         std::uint64_t next_id = 0;
-        boundary.sample(grid, bcount, p, next_id);
-        fluid.sample(grid, regions, fcols, p, next_id);
+        // Progress on a large model (the core's: nothing for short work, a bar
+        // with the share done on a terminal, plain lines otherwise): making
+        // the particles is the first half, writing the file the second.
+        Progress progress("particles", 2.0 * static_cast<double>(n));
+        boundary.sample(grid, bcount, p, next_id, [&](std::size_t d) { progress.update(static_cast<double>(d)); });
+        fluid.sample(grid, regions, fcols, p, next_id,
+                     [&](std::size_t d) { progress.update(static_cast<double>(n_boundary + d)); });
         const double t_model = clock.seconds();
 
         ParticleAttributes attr;
@@ -166,7 +171,9 @@ private:
         attr.n0 = n0_;
         attr.smoothing_length = 1.2 * d0;  // paper 2.(2)a: h = 1.2 d0
         attr.crs_epsg = data.meta.crs_epsg;
-        write_particle_file(output, p, attr);
+        write_particle_file(output, p, attr,
+                            [&](double share) { progress.update(static_cast<double>(n) * (1.0 + share)); });
+        progress.finish();
         const double t_total = clock.seconds();
 
         double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};

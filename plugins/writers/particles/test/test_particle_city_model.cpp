@@ -117,3 +117,33 @@ TEST(ParticlesFluidRegion, ParsesBoxAndRejectsNonsense) {
     EXPECT_THROW(FluidRegion::parse("1,2,3,4,nan", FluidRegion::Form::Surface, "o"), cmd::OptionError);
     EXPECT_THROW(FluidRegion::parse("1,2,3,4,0", FluidRegion::Form::Depth, "o"), cmd::OptionError);
 }
+
+// Progress (issue 15 item 8): the samplers tell the writer how many particles
+// they have made, now and then (about every 2^16) and at the end, in order;
+// the writer passes it to the core's cmd::Progress.
+TEST(ParticlesProgress, SamplersReportParticlesMade) {
+    cmd::GridLayer z("elevation", pt::spec(300, 200, 1.0), 0.0f), h("building_height", z.spec, 0.0f);
+    for (std::size_t i = 100; i < 120; ++i) h.at(i, 50) = 30.0f;
+    auto g = make_model_grid(pt::city(z, h), 1.0, std::nullopt);
+    BoundaryParticleSampler b(1.0, 2);
+    const auto counts = b.column_counts(g);
+    cmd::ParticleData p;
+    std::uint64_t id = 0;
+    std::vector<std::size_t> seen;
+    const std::size_t nb = b.sample(g, counts, p, id, [&](std::size_t d) { seen.push_back(d); });
+    ASSERT_GT(nb, 120000u);
+    ASSERT_GE(seen.size(), 2u);
+    EXPECT_EQ(seen.back(), nb);
+    for (std::size_t k = 1; k < seen.size(); ++k) EXPECT_LE(seen[k - 1], seen[k]);
+    EXPECT_GE(seen.size(), nb / 70000) << "about every 2^16 particles";
+    FluidParticleSampler f(1.0, 0.5);
+    const std::vector<FluidRegion> regions = {
+        FluidRegion::parse("0,0,300,200,3", FluidRegion::Form::Surface, "particles.fluid-box")};
+    const auto cols = f.columns(g, regions);
+    seen.clear();
+    const std::size_t nf = f.sample(g, regions, cols, p, id, [&](std::size_t d) { seen.push_back(d); });
+    ASSERT_GT(nf, 150000u);
+    ASSERT_GE(seen.size(), 2u);
+    EXPECT_EQ(seen.back(), nf);
+    for (std::size_t k = 1; k < seen.size(); ++k) EXPECT_LE(seen[k - 1], seen[k]);
+}
