@@ -48,3 +48,13 @@ if(TARGET cmdconvert AND TARGET cmd_reader_dmd AND TARGET cmd_writer_cmd)
   add_dependencies(particles_dm_e2e_test cmdconvert cmd_reader_dmd cmd_writer_cmd cmd_writer_particles)
   target_include_directories(particles_dm_e2e_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 endif()
+
+# The README's worked example (a laboratory tank from a hand-written CMD
+# file): doc/tank_cmd.py, cmdconvert and 5 steps of cmdsolve, checking the
+# lines the README shows.
+if(TARGET cmdconvert AND TARGET cmdsolve AND TARGET cmd_reader_cmd AND TARGET cmd_solver_sph)
+  add_test(NAME particles_tank_example
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tank_example.sh ${CMAKE_CURRENT_BINARY_DIR}/tank_example)
+  set_tests_properties(particles_tank_example PROPERTIES TIMEOUT 300
+                       ENVIRONMENT "CMDHUB_PLUGIN_PATH=${CMDHUB_PLUGIN_BUILD_DIR};OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1;MPIEXEC=${MPIEXEC_EXECUTABLE};CMDSOLVE=$<TARGET_FILE:cmdsolve>;CMDCONVERT=$<TARGET_FILE:cmdconvert>")
+endif()
