@@ -415,6 +415,22 @@ TEST(ParticlesWriter, SeveralRegionsFirstOneWins) {
         }
     EXPECT_EQ(run.report["particles"]["fluid_regions"][0]["particles"].get<std::size_t>(), 300u);
     EXPECT_EQ(run.report["particles"]["fluid_regions"][1]["particles"].get<std::size_t>(), 200u);
+    // A column belongs to the first region whose water surface is above it,
+    // even where that water is too shallow for a particle (0.2 m at d0 = 1
+    // over ground 1.8 for x < 5): the second region does not fill it.
+    cmd::GridLayer z2("elevation", pt::spec(20, 10, 1.0), 0.0f);
+    for (std::size_t j = 0; j < 10; ++j)
+        for (std::size_t i = 0; i < 5; ++i) z2.at(i, j) = 1.8f;
+    auto shallow = pt::run_writer(pt::city(z2, h),
+                                  {{"d0", "1"}, {"fluid-box", "0,0,10,10,2"}, {"fluid-box", "0,0,20,10,3"}}, "two2.h5");
+    auto fs = pt::by_column(shallow.p, cmd::kFluid, z2.spec);
+    for (std::size_t j = 0; j < 10; ++j)
+        for (std::size_t i = 0; i < 20; ++i)
+            EXPECT_EQ(fs.at(i, j).size(), i < 5 ? 0u : (i < 10 ? 2u : 3u)) << i << "," << j;
+    const auto& r1 = shallow.report["particles"]["fluid_regions"][0];
+    EXPECT_EQ(r1["open_columns"].get<std::size_t>(), 100u);
+    EXPECT_NEAR(r1["volume_asked"].get<double>(), 50 * 0.2 + 50 * 2.0, 1e-5);
+    EXPECT_EQ(r1["layers"]["min"].get<std::size_t>(), 0u);
 }
 
 // Random terrain with buildings under deep water: (a) no fluid particle
