@@ -57,8 +57,11 @@ struct ModelGrid {
     // Z = z + h, the solid surface of the column (SPEC 9's Z).
     double top(std::size_t k) const { return z[k] + h[k]; }
     // The top of the solid beyond the model's edge next to edge column k:
-    // outside the model the edge columns continue outwards.
-    double beyond(std::size_t k) const { return top(k); }
+    // outside the model the edge columns' ground continues outwards, and
+    // their buildings do not, so that a building cut by the extent gets a
+    // wall on the cut side like on any other (issue 15 item 3: it was an open
+    // shell there, and water could enter it).
+    double beyond(std::size_t k) const { return z[k]; }
 };
 
 // Builds the ModelGrid from the dataset's `elevation`, `building_height` and
