@@ -26,6 +26,22 @@ void ParticleData::push(double px, double py, double pz, std::uint8_t k, std::ui
     kind.push_back(k); id.push_back(pid); group.push_back(g);
 }
 
+void ParticleData::append(const ParticleData& from, std::size_t i) {
+    push(from.x[i], from.y[i], from.z[i], from.kind[i], from.id[i], from.group[i]);
+    if (from.has_normals()) {
+        normal_x.push_back(from.normal_x[i]);
+        normal_y.push_back(from.normal_y[i]);
+        normal_z.push_back(from.normal_z[i]);
+    }
+    if (from.has_solver_fields()) {
+        vx.push_back(from.vx[i]);
+        vy.push_back(from.vy[i]);
+        vz.push_back(from.vz[i]);
+        density.push_back(from.density[i]);
+        pressure.push_back(from.pressure[i]);
+    }
+}
+
 namespace {
 std::vector<double> interleave(const std::vector<double>& a, const std::vector<double>& b, const std::vector<double>& c) {
     std::vector<double> v(3 * a.size());

@@ -215,3 +215,27 @@ TEST(ParticleFile, WriteReportsItsProgress) {
     for (std::size_t k = 1; k < seen.size(); ++k) EXPECT_LT(seen[k - 1], seen[k]);
     EXPECT_DOUBLE_EQ(seen.back(), 1.0);
 }
+
+// append copies one particle with every field the source has.
+TEST(ParticleFile, AppendCopiesEveryFieldPresent) {
+    ParticleData p;
+    p.push(1, 2, 3, kBoundary, 9, 4);
+    p.push(4, 5, 6, kFluid, 10, 1);
+    ParticleData q;
+    q.append(p, 1);
+    EXPECT_EQ(q.size(), 1u);
+    EXPECT_EQ(q.id[0], 10u);
+    EXPECT_FALSE(q.has_normals());
+    EXPECT_FALSE(q.has_solver_fields());
+    p.normal_x = {0.1, 0.2}, p.normal_y = {0.3, 0.4}, p.normal_z = {0.5, 0.6};
+    p.vx = {1, 2}, p.vy = {3, 4}, p.vz = {5, 6}, p.density = {1000, 1001}, p.pressure = {7, 8};
+    ParticleData r;
+    r.append(p, 1);
+    r.append(p, 0);
+    ASSERT_EQ(r.size(), 2u);
+    EXPECT_EQ(r.normal_z, (std::vector<double>{0.6, 0.5}));
+    EXPECT_EQ(r.vy, (std::vector<double>{4, 3}));
+    EXPECT_EQ(r.density, (std::vector<double>{1001, 1000}));
+    EXPECT_EQ(r.pressure, (std::vector<double>{8, 7}));
+    EXPECT_EQ(r.group, (std::vector<std::int32_t>{1, 4}));
+}

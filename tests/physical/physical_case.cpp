@@ -723,12 +723,7 @@ int strip_group(Args args) {
             ++n;
             continue;
         }
-        q.push(p.x[i], p.y[i], p.z[i], p.kind[i], p.id[i], p.group[i]);
-        if (p.has_normals()) {
-            q.normal_x.push_back(p.normal_x[i]);
-            q.normal_y.push_back(p.normal_y[i]);
-            q.normal_z.push_back(p.normal_z[i]);
-        }
+        q.append(p, i);
     }
     if (!n) throw cmd::InputError(args.a[0] + ": no boundary particle of group " + args.a[2]);
     cmd::write_particle_file(args.a[1], q, at);
@@ -783,12 +778,7 @@ int clip_edges(Args args) {
             ++removed;
             continue;
         }
-        q.push(p.x[i], p.y[i], p.z[i], p.kind[i], p.id[i], p.group[i]);
-        if (p.has_normals()) {
-            q.normal_x.push_back(p.normal_x[i]);
-            q.normal_y.push_back(p.normal_y[i]);
-            q.normal_z.push_back(p.normal_z[i]);
-        }
+        q.append(p, i);
     }
     cmd::write_particle_file(args.a[1], q, at);
     std::cout << "physical-case: removed " << removed
@@ -837,17 +827,7 @@ int tamper(Args args) {
         cmd::ParticleData q;
         for (std::size_t i = 0; i < p.size(); ++i) {
             if (p.kind[i] == cmd::kFluid && p.id[i] == victim) continue;
-            q.push(p.x[i], p.y[i], p.z[i], p.kind[i], p.id[i], p.group[i]);
-            q.vx.push_back(p.vx[i]);
-            q.vy.push_back(p.vy[i]);
-            q.vz.push_back(p.vz[i]);
-            q.density.push_back(p.density[i]);
-            q.pressure.push_back(p.pressure[i]);
-            if (p.has_normals()) {
-                q.normal_x.push_back(p.normal_x[i]);
-                q.normal_y.push_back(p.normal_y[i]);
-                q.normal_z.push_back(p.normal_z[i]);
-            }
+            q.append(p, i);
         }
         cmd::write_particle_file(dst, q, a);
     }

@@ -46,6 +46,9 @@ struct ParticleData {
     bool has_normals() const { return !normal_x.empty(); }
     void reserve(std::size_t n);
     void push(double px, double py, double pz, std::uint8_t k, std::uint64_t pid, std::int32_t g);
+    // Appends particle i of `from` with every field `from` has (normals,
+    // solver fields), for copies that keep some particles of a set.
+    void append(const ParticleData& from, std::size_t i);
 };
 
 struct ParticleAttributes {
