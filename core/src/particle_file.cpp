@@ -25,6 +25,22 @@ void ParticleData::push(double px, double py, double pz, std::uint8_t k, std::ui
     kind.push_back(k); id.push_back(pid); group.push_back(g);
 }
 
+void ParticleData::append(const ParticleData& from, std::size_t i) {
+    push(from.x[i], from.y[i], from.z[i], from.kind[i], from.id[i], from.group[i]);
+    if (from.has_normals()) {
+        normal_x.push_back(from.normal_x[i]);
+        normal_y.push_back(from.normal_y[i]);
+        normal_z.push_back(from.normal_z[i]);
+    }
+    if (from.has_solver_fields()) {
+        vx.push_back(from.vx[i]);
+        vy.push_back(from.vy[i]);
+        vz.push_back(from.vz[i]);
+        density.push_back(from.density[i]);
+        pressure.push_back(from.pressure[i]);
+    }
+}
+
 namespace detail {
 std::vector<double> interleave(const std::vector<double>& a, const std::vector<double>& b, const std::vector<double>& c) {
     std::vector<double> v(3 * a.size());
@@ -35,10 +51,23 @@ std::vector<double> interleave(const std::vector<double>& a, const std::vector<d
     }
     return v;
 }
+// The normals are stored as float32 (cmd_schema/particle-file.md): a vector of
+// about d0 needs no more, and it saves 12 bytes a particle.
+std::vector<float> interleave_float(const std::vector<double>& a, const std::vector<double>& b,
+                                    const std::vector<double>& c) {
+    std::vector<float> v(3 * a.size());
+    for (std::size_t i = 0; i < a.size(); ++i) {
+        v[3 * i] = static_cast<float>(a[i]);
+        v[3 * i + 1] = static_cast<float>(b[i]);
+        v[3 * i + 2] = static_cast<float>(c[i]);
+    }
+    return v;
+}
 }  // namespace detail
 
 namespace {
-void split(const std::vector<double>& v, std::vector<double>& a, std::vector<double>& b, std::vector<double>& c) {
+template <class T>
+void split(const std::vector<T>& v, std::vector<double>& a, std::vector<double>& b, std::vector<double>& c) {
     std::size_t n = v.size() / 3;
     a.resize(n); b.resize(n); c.resize(n);
     for (std::size_t i = 0; i < n; ++i) {
@@ -57,9 +86,10 @@ void split(const std::vector<double>& v, std::vector<double>& a, std::vector<dou
 // legacy XDMF Reader, so each particle file stores them.
 const char* const detail::kConnectivity = "connectivity";
 using detail::interleave;
+using detail::interleave_float;
 using detail::kConnectivity;
 
-std::string particle_xdmf(const std::string& h5_name, std::size_t n, bool solver_fields) {
+std::string particle_xdmf(const std::string& h5_name, std::size_t n, bool solver_fields, bool normals) {
     std::ostringstream o;
     auto item = [&](const char* field, const char* type, int prec, std::size_t cols) {
         o << "        <DataItem Dimensions=\"" << n;
@@ -83,6 +113,7 @@ std::string particle_xdmf(const std::string& h5_name, std::size_t n, bool solver
     attr("kind", "kind", "UChar", 1, 1);
     attr("id", "id", "UInt", 8, 1);
     attr("group", "group", "Int", 4, 1);
+    if (normals) attr("normal", "normal", "Float", 4, 3);
     if (solver_fields) {
         attr("velocity", "velocity", "Float", 8, 3);
         attr("density", "density", "Float", 8, 1);
@@ -91,17 +122,17 @@ std::string particle_xdmf(const std::string& h5_name, std::size_t n, bool solver
     return o.str();
 }
 
-std::string detail::single_xdmf(const fs::path& path, std::size_t n, bool sf, double time) {
+std::string detail::single_xdmf(const fs::path& path, std::size_t n, bool sf, bool normals, double time) {
     std::ostringstream x;
     x << "<?xml version=\"1.0\" ?>\n<Xdmf Version=\"3.0\">\n  <Domain>\n    <Grid Name=\"particles\" GridType=\"Uniform\">\n"
       << "      <Time Value=\"" << time << "\"/>\n"
-      << particle_xdmf(path.filename().string(), n, sf) << "    </Grid>\n  </Domain>\n</Xdmf>\n";
+      << particle_xdmf(path.filename().string(), n, sf, normals) << "    </Grid>\n  </Domain>\n</Xdmf>\n";
     return x.str();
 }
 
 void detail::write_attributes(hid_t f, const ParticleAttributes& a) {
     h5::set_attr(f, "format", std::string("cmdhub particles"));
-    h5::set_attr(f, "schema_version", static_cast<std::int32_t>(kParticleSchemaVersion));
+    h5::set_attr(f, "schema_version", static_cast<std::int32_t>(a.schema_version));
     h5::set_attr(f, "d0", a.d0);
     h5::set_attr(f, "n0", static_cast<std::int32_t>(a.n0));
     h5::set_attr(f, "smoothing_length", a.smoothing_length);
@@ -120,19 +151,37 @@ static void write_text_atomic(const fs::path& path, const std::string& text) {
     out.commit();
 }
 
-void detail::check_lengths(const fs::path& path, const ParticleData& p) {
+// What every writer checks before it writes: the fields agree in length and
+// the version can hold what is written.
+void detail::check_fields(const fs::path& path, const ParticleData& p, const ParticleAttributes& a) {
     const std::size_t n = p.size();
     if (p.y.size() != n || p.z.size() != n || p.kind.size() != n || p.id.size() != n || p.group.size() != n)
         throw Error(path.string() + ": particle fields of different lengths");
     if (p.has_solver_fields() && (p.vx.size() != n || p.vy.size() != n || p.vz.size() != n ||
                                   p.density.size() != n || p.pressure.size() != n))
         throw Error(path.string() + ": solver fields of different lengths");
+    if (p.has_normals() && (p.normal_x.size() != n || p.normal_y.size() != n || p.normal_z.size() != n))
+        throw Error(path.string() + ": normals of a different length");
+    if (a.schema_version < 1 || a.schema_version > kParticleSchemaVersion)
+        throw Error(path.string() + ": cannot write particle schema version " + std::to_string(a.schema_version) +
+                    " (this cmdhub writes 1 to " + std::to_string(kParticleSchemaVersion) + ")");
+    if (p.has_normals() && a.schema_version < 2)
+        throw Error(path.string() + ": normals need particle schema version 2, not " +
+                    std::to_string(a.schema_version));
 }
 
-void write_particle_file(const fs::path& path, const ParticleData& p, const ParticleAttributes& a) {
-    detail::check_lengths(path, p);
+void write_particle_file(const fs::path& path, const ParticleData& p, const ParticleAttributes& a,
+                         const std::function<void(double)>& progress) {
     const std::size_t n = p.size();
-    const bool sf = p.has_solver_fields();
+    detail::check_fields(path, p, a);
+    const bool sf = p.has_solver_fields(), nm = p.has_normals();
+    // Bytes a particle takes in the file, for the share written.
+    const double per = 24 + 1 + 8 + 4 + 4 + (nm ? 12 : 0) + (sf ? 40 : 0);
+    double done = 0;
+    auto wrote = [&](double bytes) {
+        done += bytes;
+        if (progress) progress(std::min(1.0, done / per));
+    };
     AtomicOutput out;
     auto tmp = out.add(path);
     auto xmf_tmp = out.add(fs::path(path.string() + ".xmf"));
@@ -141,20 +190,28 @@ void write_particle_file(const fs::path& path, const ParticleData& p, const Part
         detail::write_attributes(f, a);
         h5::Handle g = h5::create_group(f, "particles");
         h5::write(g, "position", interleave(p.x, p.y, p.z), 3);
+        wrote(24);
         h5::write(g, "kind", p.kind);
         h5::write(g, "id", p.id);
         h5::write(g, "group", p.group);
+        wrote(13);
+        if (nm) {
+            h5::write(g, "normal", interleave_float(p.normal_x, p.normal_y, p.normal_z), 3);
+            wrote(12);
+        }
         if (sf) {
             h5::write(g, "velocity", interleave(p.vx, p.vy, p.vz), 3);
             h5::write(g, "density", p.density);
             h5::write(g, "pressure", p.pressure);
+            wrote(40);
         }
         h5::write_iota(g, kConnectivity, n);
         if (H5Fflush(f, H5F_SCOPE_GLOBAL) < 0) throw Error(path.string() + ": cannot write");
+        wrote(4);
     }
     {
         std::ofstream xf(xmf_tmp);
-        xf << detail::single_xdmf(path, n, sf, a.time);
+        xf << detail::single_xdmf(path, n, sf, nm, a.time);
         if (!xf) throw Error(path.string() + ".xmf: cannot write");
     }
     out.commit();
@@ -181,6 +238,7 @@ ParticleData read_particle_file_rows(const fs::path& path, ParticleAttributes* a
         a->crs_epsg = h5::get_attr<std::int32_t>(f, "crs_epsg", file);
         a->time = h5::get_attr<double>(f, "time", file);
         a->step = h5::get_attr<std::int64_t>(f, "step", file);
+        a->schema_version = v;
     }
     h5::Handle g = h5::open_group(f, "particles", file);
     ParticleData p;
@@ -196,6 +254,11 @@ ParticleData read_particle_file_rows(const fs::path& path, ParticleAttributes* a
     same("id", p.id.size(), rows);
     p.group = h5::read_rows<std::int32_t>(g, "group", file, 1, begin, count, &rows);
     same("group", p.group.size(), rows);
+    // Version 1 has no normals (a dataset of that name there is not ours).
+    if (v >= 2 && h5::exists(g, "normal")) {
+        split(h5::read_rows<float>(g, "normal", file, 3, begin, count, &rows), p.normal_x, p.normal_y, p.normal_z);
+        same("normal", p.normal_x.size(), rows);
+    }
     if (h5::exists(g, "density")) {
         split(h5::read_rows<double>(g, "velocity", file, 3, begin, count, &rows), p.vx, p.vy, p.vz);
         same("velocity", p.vx.size(), rows);
@@ -214,7 +277,7 @@ void write_xdmf_series(const fs::path& path, const std::vector<SnapshotEntry>& s
       << "    <Grid Name=\"snapshots\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
     for (const auto& s : snaps) {
         x << "    <Grid Name=\"particles\" GridType=\"Uniform\">\n      <Time Value=\"" << s.time << "\"/>\n"
-          << particle_xdmf(s.h5_name, s.n, sf) << "    </Grid>\n";
+          << particle_xdmf(s.h5_name, s.n, sf, s.normals) << "    </Grid>\n";
     }
     x << "    </Grid>\n  </Domain>\n</Xdmf>\n";
     write_text_atomic(path, x.str());

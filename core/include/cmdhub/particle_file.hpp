@@ -5,12 +5,18 @@
 // so that ParaView opens it.
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <string>
 #include <vector>
 
 namespace cmd {
 
-constexpr int kParticleSchemaVersion = 1;
+// 2: every height is a surface (the elevation grid's z + h is the solid
+// surface, the top boundary particle d0/2 below it; a fluid region's surface
+// is the water surface, the top fluid particle d0/2 below it) and boundary
+// particles may carry /particles/normal. 1: the top boundary particle at the
+// grid's z + h, the solid surface d0/2 above it; no normals. Both are read.
+constexpr int kParticleSchemaVersion = 2;
 
 enum ParticleKind : std::uint8_t { kFluid = 0, kBoundary = 1 };
 
@@ -20,7 +26,12 @@ enum ParticleKind : std::uint8_t { kFluid = 0, kBoundary = 1 };
 constexpr std::int32_t kGroundGroup = 0;
 
 // Structure of arrays. The solver fields (velocity, density, pressure) are
-// empty in a particle city model and filled in snapshots.
+// empty in a particle city model and filled in snapshots. The normals
+// (schema 2) are, for a boundary particle, the vector from it to the nearest
+// point of the fluid side of the solid surface (the ghost node of the
+// modified dynamic boundary condition, English et al. 2022, is at position +
+// 2 normal), zero for fluid; empty when the file has none (every version-1
+// file).
 struct ParticleData {
     std::vector<double> x, y, z;
     std::vector<std::uint8_t> kind;
@@ -28,11 +39,16 @@ struct ParticleData {
     std::vector<std::int32_t> group;
     std::vector<double> vx, vy, vz;
     std::vector<double> density, pressure;
+    std::vector<double> normal_x, normal_y, normal_z;
 
     std::size_t size() const { return x.size(); }
     bool has_solver_fields() const { return !density.empty(); }
+    bool has_normals() const { return !normal_x.empty(); }
     void reserve(std::size_t n);
     void push(double px, double py, double pz, std::uint8_t k, std::uint64_t pid, std::int32_t g);
+    // Appends particle i of `from` with every field `from` has (normals,
+    // solver fields), for copies that keep some particles of a set.
+    void append(const ParticleData& from, std::size_t i);
 };
 
 struct ParticleAttributes {
@@ -42,11 +58,17 @@ struct ParticleAttributes {
     int crs_epsg = 0;              // 0 when unknown
     double time = 0;               // s (snapshots)
     std::int64_t step = 0;         // (snapshots)
+    // The file's convention (kParticleSchemaVersion above): read from the
+    // file; written as given, so that a file made from a version-1 model can
+    // keep saying so (a file with normals must be version 2).
+    int schema_version = kParticleSchemaVersion;
 };
 
 // Writes `path` and `path.xmf` atomically. Throws Error on failure.
+// `progress`, when given, is told the share written (0 .. 1) after each
+// dataset, by bytes.
 void write_particle_file(const std::filesystem::path& path, const ParticleData& p,
-                         const ParticleAttributes& a);
+                         const ParticleAttributes& a, const std::function<void(double)>& progress = {});
 // Reads every field present. Throws InputError naming the file and problem.
 ParticleData read_particle_file(const std::filesystem::path& path, ParticleAttributes* a = nullptr);
 // Rows [begin, begin + count) only (one rank's share); the file's particle
@@ -60,14 +82,17 @@ ParticleData read_particle_file_rows(const std::filesystem::path& path, Particle
 std::size_t write_particle_file_collective(const std::filesystem::path& path, const ParticleData& local,
                                            const ParticleAttributes& a, int mpi_comm_f);
 
-// XDMF for one particle file (`h5_name` relative to the .xmf), as text.
-std::string particle_xdmf(const std::string& h5_name, std::size_t n, bool solver_fields);
+// XDMF for one particle file (`h5_name` relative to the .xmf), as text; with
+// `normals` the normal vectors as an attribute (ParaView draws them with the
+// Glyph filter).
+std::string particle_xdmf(const std::string& h5_name, std::size_t n, bool solver_fields, bool normals = false);
 
 // XDMF temporal collection over snapshots, for ParaView's time slider.
 struct SnapshotEntry {
     double time;
     std::string h5_name;   // relative to the series file
     std::size_t n;
+    bool normals = false;  // the snapshot holds /particles/normal
 };
 void write_xdmf_series(const std::filesystem::path& path, const std::vector<SnapshotEntry>& snaps,
                        bool solver_fields);

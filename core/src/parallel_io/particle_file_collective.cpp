@@ -124,9 +124,15 @@ std::size_t write_particle_file_collective(const fs::path& path, const ParticleD
     // Each rank checks its own part, and all agree before the first
     // collective (H5Fcreate): a rank with a bad part must not leave the
     // others waiting there.
+    // Normals on one rank are normals on all: the file has them for every row or none.
+    int nm_local = p.has_normals() ? 1 : 0, nm_any = 0;
+    MPI_Allreduce(&nm_local, &nm_any, 1, MPI_INT, MPI_MAX, comm);
+    const bool nm = nm_any != 0;
     std::exception_ptr bad_part;
     try {
-        detail::check_lengths(path, p);
+        detail::check_fields(path, p, a);
+        if (nm && !p.has_normals() && n > 0)
+            throw Error(path.string() + ": normals on some ranks and not on this one");
     } catch (...) {
         bad_part = std::current_exception();
     }
@@ -154,6 +160,9 @@ std::size_t write_particle_file_collective(const fs::path& path, const ParticleD
             h5::write_slab(g, "kind", p.kind.data(), n, 1, N, o);
             h5::write_slab(g, "id", p.id.data(), n, 1, N, o);
             h5::write_slab(g, "group", p.group.data(), n, 1, N, o);
+            if (nm)
+                h5::write_slab(g, "normal", detail::interleave_float(p.normal_x, p.normal_y, p.normal_z).data(), n,
+                               3, N, o);
             if (sf) {
                 h5::write_slab(g, "velocity", detail::interleave(p.vx, p.vy, p.vz).data(), n, 3, N, o);
                 h5::write_slab(g, "density", p.density.data(), n, 1, N, o);
@@ -191,7 +200,7 @@ std::size_t write_particle_file_collective(const fs::path& path, const ParticleD
             auto xmf_tmp = out.add(fs::path(path.string() + ".xmf"));
             {
                 std::ofstream xf(xmf_tmp);
-                xf << detail::single_xdmf(path, total, sf, a.time);
+                xf << detail::single_xdmf(path, total, sf, nm, a.time);
                 if (!xf) throw Error(path.string() + ".xmf: cannot write");
             }
             out.commit();

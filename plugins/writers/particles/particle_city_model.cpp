@@ -91,8 +91,23 @@ std::size_t grow(ParticleData& p, std::size_t n) {
     p.kind.resize(at + n);
     p.id.resize(at + n);
     p.group.resize(at + n);
+    p.normal_x.resize(at + n);
+    p.normal_y.resize(at + n);
+    p.normal_z.resize(at + n);
     return at;
 }
+
+// Tells `progress` the particles made so far about every 2^16 particles.
+struct ProgressTick {
+    const std::function<void(std::size_t)>& f;
+    std::size_t next = 0;
+    void operator()(std::size_t done) {
+        if (f && done >= next) {
+            f(done);
+            next = done + 65536;
+        }
+    }
+};
 
 }  // namespace
 
@@ -160,9 +175,12 @@ ModelGrid make_model_grid(const Dataset& data, double d0, const std::optional<Ex
     if (!(d0 > 0) || !std::isfinite(d0)) throw OptionError("particles.d0: must be a positive number, not " + num(d0));
     auto id_it = data.grids.find("building_id");
     const GridLayer* ids = id_it == data.grids.end() ? nullptr : &id_it->second;
+    auto src_it = data.grids.find("elevation_source");
+    const GridLayer* src = src_it == data.grids.end() ? nullptr : &src_it->second;
     check_layer(elev);
     check_layer(height);
     if (ids) check_layer(*ids);
+    if (src) check_layer(*src);
 
     Extent e = extent.value_or(Extent{elev.spec.x0, elev.spec.y0, elev.spec.x1(), elev.spec.y1()});
     if (!std::isfinite(e.xmin) || !std::isfinite(e.ymin) || !std::isfinite(e.xmax) || !std::isfinite(e.ymax) ||
@@ -171,6 +189,7 @@ ModelGrid make_model_grid(const Dataset& data, double d0, const std::optional<Ex
     check_covers(elev, e);
     check_covers(height, e);
     if (ids) check_covers(*ids, e);
+    if (src) check_covers(*src, e);
 
     // Whole d0 cells inside the extent, from its south-west corner.
     double fx = (e.xmax - e.xmin) / d0, fy = (e.ymax - e.ymin) / d0;
@@ -185,6 +204,8 @@ ModelGrid make_model_grid(const Dataset& data, double d0, const std::optional<Ex
     g.spec.ny = static_cast<std::size_t>(std::floor(fy + 1e-6));
     if (g.spec.nx == 0 || g.spec.ny == 0)
         throw OptionError("particles.extent: " + e.text() + " is narrower than d0 = " + num(d0) + " m");
+    g.i1 = g.spec.nx;
+    g.j1 = g.spec.ny;
     g.resampled = !on_lattice(elev.spec, g.spec) || !on_lattice(height.spec, g.spec) ||
                   (ids && !on_lattice(ids->spec, g.spec));
 
@@ -199,6 +220,17 @@ ModelGrid make_model_grid(const Dataset& data, double d0, const std::optional<Ex
         check_values(b, g.spec, ids->name, "has nodata, NaN, a negative or non-integer id",
                      [](double v) { return !(v >= 0) || v > 2147483647.0 || v != std::round(v); });
         for (std::size_t k = 0; k < b.size(); ++k) g.building[k] = static_cast<std::int32_t>(b[k]);
+    }
+    if (src) {
+        // Where the elevation comes from (issue 18 item 7): code 0, no data,
+        // is an error like nodata; the others are kept for the report.
+        std::vector<double> c = resample(*src, g.spec, Resampling::Nearest);
+        check_values(c, g.spec, src->name, "has nodata, NaN or a code other than 0 .. 4",
+                     [](double v) { return !(v >= 0 && v <= 4) || v != std::round(v); });
+        check_values(c, g.spec, src->name, "says there is no elevation data (code 0)",
+                     [](double v) { return v == kSourceNoData; });
+        g.source.resize(c.size());
+        for (std::size_t k = 0; k < c.size(); ++k) g.source[k] = static_cast<std::uint8_t>(c[k]);
     }
     return g;
 }
@@ -239,10 +271,25 @@ std::vector<double> BoundaryParticleSampler::neighbourhood_min(const std::vector
 }
 
 std::vector<std::uint32_t> BoundaryParticleSampler::column_counts(const ModelGrid& g) const {
-    const std::size_t n = g.size();
+    const std::size_t n = g.size(), nx = g.spec.nx, ny = g.spec.ny, r = static_cast<std::size_t>(n0_);
     std::vector<double> Z(n);
     for (std::size_t k = 0; k < n; ++k) Z[k] = g.top(k);
-    const std::vector<double> m = neighbourhood_min(Z, g.spec.nx, g.spec.ny, n0_);
+    // The neighbourhood reaches n0 columns beyond the model's edge, where the
+    // solid continues as ModelGrid::beyond says: pad the grid with it.
+    const std::size_t px = nx + 2 * r, py = ny + 2 * r;
+    std::vector<double> padded(px * py);
+    for (std::size_t jp = 0; jp < py; ++jp)
+        for (std::size_t ip = 0; ip < px; ++ip) {
+            const bool in = ip >= r && ip < nx + r && jp >= r && jp < ny + r;
+            const std::size_t i = std::clamp(ip, r, nx + r - 1) - r, j = std::clamp(jp, r, ny + r - 1) - r;
+            const std::size_t k = j * nx + i;
+            padded[jp * px + ip] = in ? Z[k] : g.beyond(k);
+        }
+    const std::vector<double> mp = neighbourhood_min(padded, px, py, n0_);
+    std::vector<double> m(n);
+    for (std::size_t j = 0; j < ny; ++j)
+        std::copy(mp.begin() + static_cast<std::ptrdiff_t>((j + r) * px + r),
+                  mp.begin() + static_cast<std::ptrdiff_t>((j + r) * px + r + nx), m.begin() + static_cast<std::ptrdiff_t>(j * nx));
     std::vector<std::uint32_t> counts(n);
     for (std::size_t k = 0; k < n; ++k) {
         // Paper 2.(1)b: a = 0 .. floor((Z - min_N Z) / d0 + 1/2) + (n0 - 1).
@@ -260,31 +307,115 @@ std::vector<std::uint32_t> BoundaryParticleSampler::column_counts(const ModelGri
 }
 
 std::size_t BoundaryParticleSampler::sample(const ModelGrid& g, const std::vector<std::uint32_t>& counts,
-                                            ParticleData& out, std::uint64_t& next_id) const {
+                                            ParticleData& out, std::uint64_t& next_id,
+                                            const std::function<void(std::size_t)>& progress) const {
     std::size_t n = 0;
     for (auto c : counts) n += c;
-    std::size_t q = grow(out, n);
+    const std::size_t q0 = grow(out, n);
+    std::size_t q = q0;
+    ProgressTick tick{progress};
     for (std::size_t j = 0; j < g.spec.ny; ++j) {
         const double y = g.spec.yc(j);
         for (std::size_t i = 0; i < g.spec.nx; ++i) {
             const std::size_t k = j * g.spec.nx + i;
             const double x = g.spec.xc(i), Z = g.top(k);
-            // Particles of a building column above its ground belong to the
-            // building; those below (closing the wall into the ground) to the ground.
-            const double building_floor = g.z[k] - 0.5 * d0_;
+            // Particles of a building column above its ground surface belong
+            // to the building; those below (closing the wall into the ground)
+            // to the ground.
+            const double ground = g.z[k];
             const std::int32_t b = g.h[k] > 0 ? g.building[k] : kGroundGroup;
-            for (std::uint32_t a = 0; a < counts[k]; ++a, ++q) {
-                const double z = Z - a * d0_;
-                out.x[q] = x;
-                out.y[q] = y;
-                out.z[q] = z;
-                out.kind[q] = kBoundary;
-                out.id[q] = next_id++;
-                out.group[q] = z > building_floor ? b : kGroundGroup;
+            for (std::uint32_t a = 0; a < counts[k]; ++a) {
+                const double z = Z - (a + 0.5) * d0_;
+                out.x[q + a] = x;
+                out.y[q + a] = y;
+                out.z[q + a] = z;
+                out.kind[q + a] = kBoundary;
+                out.id[q + a] = next_id++;
+                out.group[q + a] = z > ground ? b : kGroundGroup;
             }
+            boundary_normals(g, i, j, out.z.data() + q, counts[k], out.normal_x.data() + q, out.normal_y.data() + q,
+                             out.normal_z.data() + q);
+            q += counts[k];
+        }
+        tick(q - q0);
+    }
+    if (progress) progress(n);
+    return n;
+}
+
+void boundary_normals(const ModelGrid& g, std::size_t i, std::size_t j, const double* zp, std::size_t n,
+                      double* vx, double* vy, double* vz) {
+    if (n == 0) return;
+    const GridSpec& s = g.spec;
+    const double d0 = s.dx, eps = 1e-6 * d0;
+    const long nx = static_cast<long>(s.nx), ny = static_cast<long>(s.ny);
+    const long ci = static_cast<long>(i), cj = static_cast<long>(j);
+    const double Zc = g.top(j * s.nx + i);
+    // The top of column (a, b), beyond the edge as ModelGrid::beyond says.
+    auto top_at = [&](long a, long b) {
+        const bool in = a >= 0 && b >= 0 && a < nx && b < ny;
+        const auto k = static_cast<std::size_t>(std::clamp(b, 0L, ny - 1) * nx + std::clamp(a, 0L, nx - 1));
+        return in ? g.top(k) : g.beyond(k);
+    };
+    // Horizontal offset from the column centre to the nearest point of a
+    // column `d` columns away: (|d| - 1/2) d0 towards it.
+    auto offset = [&](long d) { return d == 0 ? 0.0 : (d > 0 ? (d - 0.5) * d0 : (d + 0.5) * d0); };
+    struct Candidate { double dx, dy, top; };
+    // Lower columns only: a column whose top is not below Z_c is farther than
+    // the column's own top for every particle of it.
+    thread_local std::vector<Candidate> cand;
+    thread_local std::vector<double> best;
+    cand.clear();
+    best.assign(n, 0.0);
+    double farthest = 0;
+    for (std::size_t a = 0; a < n; ++a) {
+        best[a] = Zc - zp[a];
+        farthest = std::max(farthest, best[a]);
+    }
+    auto dist = [](const Candidate& c, double z) {
+        const double dz = std::max(0.0, c.top - z);
+        return std::sqrt(c.dx * c.dx + c.dy * c.dy + dz * dz);
+    };
+    // Rings of columns at Chebyshev distance k are at least (k - 1/2) d0 away.
+    for (long k = 1; (static_cast<double>(k) - 0.5) * d0 <= farthest + eps; ++k) {
+        auto visit = [&](long a, long b) {
+            const double t = top_at(a, b);
+            if (!(t < Zc)) return;
+            const Candidate c{offset(a - ci), offset(b - cj), t};
+            cand.push_back(c);
+        };
+        const std::size_t before = cand.size();
+        for (long a = ci - k; a <= ci + k; ++a) visit(a, cj - k), visit(a, cj + k);
+        for (long b = cj - k + 1; b <= cj + k - 1; ++b) visit(ci - k, b), visit(ci + k, b);
+        if (cand.size() == before) continue;
+        farthest = 0;
+        for (std::size_t a = 0; a < n; ++a) {
+            for (std::size_t c = before; c < cand.size(); ++c) best[a] = std::min(best[a], dist(cand[c], zp[a]));
+            farthest = std::max(farthest, best[a]);
         }
     }
-    return n;
+    // Among the nearest (within eps): largest z component, then smallest x, then smallest y.
+    auto better = [eps](double ax, double ay, double az, double bx, double by, double bz) {
+        if (std::abs(az - bz) > eps) return az > bz;
+        if (std::abs(ax - bx) > eps) return ax < bx;
+        return ay < by - eps;
+    };
+    for (std::size_t a = 0; a < n; ++a) {
+        double bx = 0, by = 0, bz = Zc - zp[a];  // the column's own top
+        bool own_near = bz <= best[a] + eps;
+        bool have = own_near;
+        for (const Candidate& c : cand) {
+            if (dist(c, zp[a]) > best[a] + eps) continue;
+            const double cz = std::max(0.0, c.top - zp[a]);
+            if (!have || better(c.dx, c.dy, cz, bx, by, bz)) {
+                bx = c.dx, by = c.dy, bz = cz;
+                have = true;
+            }
+        }
+        vx[a] = bx;
+        vy[a] = by;
+        vz[a] = bz;
+    }
 }
 
 // ---------------------------------------------------------------------------
@@ -323,37 +454,54 @@ std::string add_side_walls(ModelGrid& g, const std::string& sides, double top, i
             on[k] = true;
         }
     }
-    const std::size_t nx = g.spec.nx, ny = g.spec.ny, t = static_cast<std::size_t>(thickness);
-    if (((on[0] || on[1]) && nx <= 2 * t) || ((on[2] || on[3]) && ny <= 2 * t))
-        throw OptionError(option + ": the model (" + std::to_string(nx) + " x " + std::to_string(ny) +
-                          " columns) is too small for walls " + std::to_string(thickness) + " columns thick");
+    if (!std::isfinite(top)) throw OptionError(option + ": the walls' top must be a finite elevation");
     std::string out;
     for (int a = 0; a < 4; ++a)
         if (on[a]) {
             if (!out.empty()) out += ' ';
             out += names[a];
         }
+    // The walls stand outside the extent: the grid grows by `thickness`
+    // columns on each walled side, so that the walls' inner faces are the
+    // extent's edges and every column of the extent stays as it was.
+    const std::size_t t = static_cast<std::size_t>(thickness);
+    const std::size_t wx0 = on[0] ? t : 0, wx1 = on[1] ? t : 0, wy0 = on[2] ? t : 0, wy1 = on[3] ? t : 0;
+    const std::size_t nx = g.spec.nx, ny = g.spec.ny, NX = nx + wx0 + wx1, NY = ny + wy0 + wy1;
+    ModelGrid w2;
+    w2.spec = g.spec;
+    w2.spec.nx = NX;
+    w2.spec.ny = NY;
+    w2.spec.x0 = g.spec.x0 - static_cast<double>(wx0) * g.spec.dx;
+    w2.spec.y0 = g.spec.y0 - static_cast<double>(wy0) * g.spec.dy;
+    w2.resampled = g.resampled;
+    // A wall is ground at the wall top, not a building.
+    w2.z.assign(NX * NY, top);
+    w2.h.assign(NX * NY, 0.0);
+    w2.building.assign(NX * NY, 0);
+    if (!g.source.empty()) w2.source.assign(NX * NY, kSourceData);
     for (std::size_t j = 0; j < ny; ++j)
         for (std::size_t i = 0; i < nx; ++i) {
-            const bool wall = (on[0] && i < t) || (on[1] && i >= nx - t) || (on[2] && j < t) || (on[3] && j >= ny - t);
-            if (!wall) continue;
-            const std::size_t k = j * nx + i;
-            // A wall is ground, not a building: no building is left standing in it.
-            if (g.top(k) < top) {
-                g.z[k] = top;
-                g.h[k] = 0;
-                g.building[k] = 0;
-            }
+            const std::size_t k = j * nx + i, K = (j + wy0) * NX + i + wx0;
+            w2.z[K] = g.z[k];
+            w2.h[K] = g.h[k];
+            w2.building[K] = g.building[k];
+            if (!g.source.empty()) w2.source[K] = g.source[k];
         }
+    w2.i0 = g.i0 + wx0;
+    w2.i1 = g.i1 + wx0;
+    w2.j0 = g.j0 + wy0;
+    w2.j1 = g.j1 + wy0;
+    g = std::move(w2);
     return out;
 }
 
 FluidParticleSampler::FluidParticleSampler(double d0, double clearance_d0) : d0_(d0), clearance_(clearance_d0 * d0) {
     // Columns are d0 apart, so a fluid particle can only come within d0/2 of
-    // a boundary particle of its own column, whose top is Z.
-    if (!(clearance_d0 >= 0.5) || !std::isfinite(clearance_d0))
-        throw OptionError("particles.fluid-clearance: must be at least 0.5 (in units of d0) so that no fluid "
-                          "particle is within d0/2 of the boundary, not " + num(clearance_d0));
+    // a boundary particle of its own column, whose top particle is d0/2 below Z.
+    if (!(clearance_d0 >= 0) || !std::isfinite(clearance_d0))
+        throw OptionError("particles.fluid-clearance: must be at least 0 (in units of d0: the lowest fluid particle's "
+                          "centre at or above the ground or roof, so that none is within d0/2 of the boundary), not " +
+                          num(clearance_d0));
 }
 
 FluidParticleSampler::Columns FluidParticleSampler::columns(const ModelGrid& g,
@@ -364,9 +512,12 @@ FluidParticleSampler::Columns FluidParticleSampler::columns(const ModelGrid& g,
     c.region.assign(g.size(), 0);
     c.count.assign(g.size(), 0);
     c.per_region.assign(regions.size(), 0);
+    c.figures.assign(regions.size(), {});
     for (std::size_t r = 0; r < regions.size(); ++r) {
         const FluidRegion& fr = regions[r];
+        RegionFigures& f = c.figures[r];
         std::size_t inside = 0;
+        std::size_t i_lo = s.nx, i_hi = 0, j_lo = s.ny, j_hi = 0;
         // Column centres xc(i) in [xmin, xmax): from about (xmin - x0)/d0 - 1/2,
         // one early so that rounding cannot skip a centre on the edge.
         // Clamped to [0, n] before the cast (a box far outside the model).
@@ -377,26 +528,43 @@ FluidParticleSampler::Columns FluidParticleSampler::columns(const ModelGrid& g,
         for (auto j = first(fr.box.ymin, s.y0, s.dy, s.ny); j < s.ny && s.yc(j) < fr.box.ymax; ++j) {
             if (s.yc(j) < fr.box.ymin) continue;
             for (auto i = first(fr.box.xmin, s.x0, s.dx, s.nx); i < s.nx && s.xc(i) < fr.box.xmax; ++i) {
-                if (s.xc(i) < fr.box.xmin) continue;
+                if (s.xc(i) < fr.box.xmin || !g.in_extent(i, j)) continue;  // no water in the walls
                 const std::size_t k = j * s.nx + i;
                 ++inside;
+                i_lo = std::min(i_lo, i), i_hi = std::max(i_hi, i), j_lo = std::min(j_lo, j), j_hi = std::max(j_hi, j);
                 if (c.region[k] != 0) continue;  // an earlier region has it
-                // Levels S - m d0 >= Z + clearance (1e-9 d0 for rounding).
-                double levels = std::floor((fr.surface(g, k) - g.top(k) - clearance_) / d0_ + 1e-9);
-                if (levels < 0) continue;
+                const double S = fr.surface(g, k), depth = S - g.top(k);
+                if (!(depth > 0)) continue;  // dry: a roof above the water
+                // Levels S - (m + 1/2) d0 >= Z + clearance (1e-9 d0 for rounding).
+                double levels = std::floor((depth - clearance_) / d0_ - 0.5 + 1e-9);
                 if (levels > kMaxLayers)
                     throw OptionError("fluid region '" + fr.text + "' would stack " + num(levels) +
                                       " particles in a column at (" + num(s.xc(i)) + ", " + num(s.yc(j)) + ")");
-                const auto n = static_cast<std::uint32_t>(levels) + 1;
+                const auto n = levels < 0 ? 0u : static_cast<std::uint32_t>(levels) + 1;
                 c.region[k] = static_cast<std::uint16_t>(r + 1);
                 c.count[k] = n;
                 c.per_region[r] += n;
+                // What was asked here and what is made.
+                if (f.open_columns++ == 0) f.layers_min = f.layers_max = n;
+                f.layers_min = std::min(f.layers_min, n), f.layers_max = std::max(f.layers_max, n);
+                f.surface_min = std::min(f.surface_min, S), f.surface_max = std::max(f.surface_max, S);
+                f.depth_asked_min = std::min(f.depth_asked_min, depth);
+                f.depth_asked_max = std::max(f.depth_asked_max, depth);
+                f.volume_asked += depth * d0_ * d0_;
+                const double diff = n * d0_ - depth;
+                if (std::abs(diff) > std::abs(f.largest_difference)) f.largest_difference = diff;
             }
         }
+        f.columns = inside;
+        if (inside > 0)
+            f.made_box = {s.x0 + static_cast<double>(i_lo) * s.dx, s.y0 + static_cast<double>(j_lo) * s.dy,
+                          s.x0 + static_cast<double>(i_hi + 1) * s.dx, s.y0 + static_cast<double>(j_hi + 1) * s.dy};
         const std::string what = fr.form == FluidRegion::Form::Surface ? "fluid-box" : "fluid-depth";
         if (inside == 0)
             throw OptionError("particles." + what + ": '" + fr.text + "' holds no particle column of the model " +
-                              Extent{s.x0, s.y0, s.x1(), s.y1()}.text());
+                              Extent{s.x0 + static_cast<double>(g.i0) * s.dx, s.y0 + static_cast<double>(g.j0) * s.dy,
+                                     s.x0 + static_cast<double>(g.i1) * s.dx, s.y0 + static_cast<double>(g.j1) * s.dy}
+                                  .text());
         if (c.per_region[r] == 0)
             throw OptionError("particles." + what + ": '" + fr.text + "' makes no fluid particle: its water surface is "
                               "less than the clearance (" + num(clearance_) + " m) above the ground or roofs "
@@ -407,9 +575,13 @@ FluidParticleSampler::Columns FluidParticleSampler::columns(const ModelGrid& g,
 }
 
 std::size_t FluidParticleSampler::sample(const ModelGrid& g, const std::vector<FluidRegion>& regions,
-                                         const Columns& c, ParticleData& out, std::uint64_t& next_id) const {
-    std::size_t q = grow(out, c.total);
+                                         const Columns& c, ParticleData& out, std::uint64_t& next_id,
+                                         const std::function<void(std::size_t)>& progress) const {
+    const std::size_t q0 = grow(out, c.total);
+    std::size_t q = q0;
+    ProgressTick tick{progress};
     for (std::size_t j = 0; j < g.spec.ny; ++j) {
+        tick(q - q0);
         const double y = g.spec.yc(j);
         for (std::size_t i = 0; i < g.spec.nx; ++i) {
             const std::size_t k = j * g.spec.nx + i;
@@ -419,13 +591,15 @@ std::size_t FluidParticleSampler::sample(const ModelGrid& g, const std::vector<F
             for (std::uint32_t m = 0; m < c.count[k]; ++m, ++q) {
                 out.x[q] = x;
                 out.y[q] = y;
-                out.z[q] = S - m * d0_;
+                out.z[q] = S - (m + 0.5) * d0_;
                 out.kind[q] = kFluid;
                 out.id[q] = next_id++;
                 out.group[q] = group;
+                out.normal_x[q] = out.normal_y[q] = out.normal_z[q] = 0;
             }
         }
     }
+    if (progress) progress(c.total);
     return c.total;
 }
 

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <optional>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -34,6 +35,19 @@ std::string fixed(double v, int digits) {
 
 constexpr std::size_t kMaxParticles = 1000000000;  // 10^9: about 60 GB with the write buffer
 
+// Lengths in the summary to a tenth of d0 (d0 = 1 m: 0.1 m; 0.02 m: 1 mm).
+int length_digits(double d0) { return std::clamp(static_cast<int>(std::ceil(-std::log10(d0))) + 1, 1, 6); }
+// v to about 4 significant digits (volumes from a tank to a city).
+std::string significant(double v) {
+    const double a = std::abs(v);
+    const int d = a > 0 ? std::clamp(3 - static_cast<int>(std::floor(std::log10(a))), 0, 9) : 0;
+    return fixed(v, d);
+}
+std::string range(double lo, double hi, int digits, const std::string& unit) {
+    if (fixed(lo, digits) == fixed(hi, digits)) return fixed(lo, digits) + unit;
+    return fixed(lo, digits) + " .. " + fixed(hi, digits) + unit;
+}
+
 }  // namespace
 
 class ParticlesWriter : public Writer {
@@ -49,11 +63,12 @@ public:
                          "xmin,ymin,xmax,ymax,depth: water `depth` m above the ground elevation over the box",
                          fluid_depths_);
         o.add("fluid-clearance",
-              "lowest fluid particle at least this far above the ground or roof, in units of d0 (>= 0.5)",
-              clearance_, 1.0);
+              "the lowest fluid particle's centre at least this far above the ground or roof surface, in units of "
+              "d0 (>= 0; 0.5: depths rounded down to whole layers, 0: to the nearest)",
+              clearance_, 0.5);
         o.add("walls",
-              "close these sides of the model with walls n0 columns thick (any of x- x+ y- y+): their ground is "
-              "raised to wall-top, so that water stays in; beyond the paper",
+              "close these sides of the model (any of x- x+ y- y+) with walls n0 columns thick up to wall-top, "
+              "standing outside the extent (their inner faces on its edges), so that water stays in; beyond the paper",
               walls_, "");
         o.add("wall-top",
               "elevation of the walls' top, m (0: the highest water surface of the fluid regions plus 2 d0)",
@@ -93,6 +108,10 @@ private:
 
         // Every check on options and data happens before anything is written.
         ModelGrid grid = make_model_grid(data, d0, extent);  // throws for a missing grid or bad d0
+        // The extent as asked and as made (whole d0 columns from its south-west corner).
+        const GridSpec& es = data.grids.at("elevation").spec;
+        const Extent asked = extent.value_or(Extent{es.x0, es.y0, es.x1(), es.y1()});
+        const Extent made{grid.spec.x0, grid.spec.y0, grid.spec.x1(), grid.spec.y1()};
         std::string walls;
         double wall_top = wall_top_;
         if (!walls_.empty()) {
@@ -109,6 +128,9 @@ private:
             }
             walls = add_side_walls(grid, walls_, wall_top, n0_, "particles.walls");
         }
+        // The extent's columns in the (possibly walled) grid.
+        const Extent inner{grid.spec.x0 + static_cast<double>(grid.i0) * d0, grid.spec.y0 + static_cast<double>(grid.j0) * d0,
+                           grid.spec.x0 + static_cast<double>(grid.i1) * d0, grid.spec.y0 + static_cast<double>(grid.j1) * d0};
         BoundaryParticleSampler boundary(d0, n0_);
         FluidParticleSampler fluid(d0, clearance_);
         const std::vector<std::uint32_t> bcount = boundary.column_counts(grid);
@@ -131,9 +153,17 @@ private:
         p.kind.reserve(n);
         p.id.reserve(n);
         p.group.reserve(n);
+        p.normal_x.reserve(n);
+        p.normal_y.reserve(n);
+        p.normal_z.reserve(n);
         std::uint64_t next_id = 0;
-        boundary.sample(grid, bcount, p, next_id);
-        fluid.sample(grid, regions, fcols, p, next_id);
+        // Progress on a large model (the core's: nothing for short work, a bar
+        // with the share done on a terminal, plain lines otherwise): making
+        // the particles is the first half, writing the file the second.
+        Progress progress("particles", 2.0 * static_cast<double>(n));
+        boundary.sample(grid, bcount, p, next_id, [&](std::size_t d) { progress.update(static_cast<double>(d)); });
+        fluid.sample(grid, regions, fcols, p, next_id,
+                     [&](std::size_t d) { progress.update(static_cast<double>(n_boundary + d)); });
         const double t_model = clock.seconds();
 
         ParticleAttributes attr;
@@ -141,7 +171,9 @@ private:
         attr.n0 = n0_;
         attr.smoothing_length = 1.2 * d0;  // paper 2.(2)a: h = 1.2 d0
         attr.crs_epsg = data.meta.crs_epsg;
-        write_particle_file(output, p, attr);
+        write_particle_file(output, p, attr,
+                            [&](double share) { progress.update(static_cast<double>(n) * (1.0 + share)); });
+        progress.finish();
         const double t_total = clock.seconds();
 
         double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
@@ -162,17 +194,136 @@ private:
         r["smoothing_length"] = attr.smoothing_length;
         r["crs_epsg"] = attr.crs_epsg;
         r["fluid_clearance"] = fluid.clearance();
-        if (!walls.empty()) r["walls"] = {{"sides", walls}, {"top", wall_top}, {"thickness_columns", n0_}};
+        r["extent"] = {{"xmin", inner.xmin}, {"ymin", inner.ymin}, {"xmax", inner.xmax}, {"ymax", inner.ymax},
+                       {"columns_x", grid.i1 - grid.i0}, {"columns_y", grid.j1 - grid.j0}};
+        // Where the walls stand (issue 20 item 2): outside the extent, their
+        // inner faces on its edges.
+        std::string walls_line;
+        if (!walls.empty()) {
+            const double t = n0_ * d0;
+            nlohmann::json faces = nlohmann::json::array();
+            std::string where;
+            std::istringstream in(walls);
+            for (std::string side; in >> side;) {
+                const bool x = side[0] == 'x', lo = side[1] == '-';
+                const double face = x ? (lo ? inner.xmin : inner.xmax) : (lo ? inner.ymin : inner.ymax);
+                const double outer = lo ? face - t : face + t;
+                faces.push_back({{"side", side}, {"inner_face", face}, {"outer_face", outer}});
+                where += (where.empty() ? "" : ", ") + side + " " + std::string(x ? "x" : "y") + " " +
+                         fixed(std::min(face, outer), length_digits(d0)) + " .. " +
+                         fixed(std::max(face, outer), length_digits(d0));
+            }
+            r["walls"] = {{"sides", walls}, {"top", wall_top}, {"thickness_columns", n0_}, {"thickness", t},
+                          {"faces", faces}};
+            walls_line = "particles: walls outside the extent, " + std::to_string(n0_) + " columns (" +
+                         fixed(t, length_digits(d0)) + " m) thick, top at z = " + fixed(wall_top, length_digits(d0)) +
+                         " m: " + where + " m (inner faces on the extent's edges)";
+        }
+        // Lengths the d0 lattice rounded (issue 20 item 2): the extent, and
+        // each fluid box as its columns make it (within the extent).
+        nlohmann::json rounded = nlohmann::json::array();
+        std::string rounded_text;
+        auto compare = [&](const std::string& what, double a0, double a1, double m0, double m1) {
+            if (std::abs(a0 - m0) <= 1e-6 * d0 && std::abs(a1 - m1) <= 1e-6 * d0) return;
+            rounded.push_back({{"what", what}, {"asked", {a0, a1}}, {"made", {m0, m1}}});
+            const int ldg = length_digits(d0);
+            rounded_text += (rounded_text.empty() ? "" : "; ") + what + " " + fixed(a0, ldg) + " .. " + fixed(a1, ldg) +
+                            " -> " + fixed(m0, ldg) + " .. " + fixed(m1, ldg) + " m";
+        };
+        compare("extent x", asked.xmin, asked.xmax, made.xmin, made.xmax);
+        compare("extent y", asked.ymin, asked.ymax, made.ymin, made.ymax);
+        for (std::size_t k = 0; k < regions.size(); ++k) {
+            const Extent& b = regions[k].box;
+            const Extent& m = fcols.figures[k].made_box;
+            compare("fluid " + std::to_string(k + 1) + " box x", b.xmin, b.xmax, m.xmin, m.xmax);
+            compare("fluid " + std::to_string(k + 1) + " box y", b.ymin, b.ymax, m.ymin, m.ymax);
+        }
+        r["rounded"] = rounded;
+        // Particles on an invented ground (issue 18 item 7): columns of the
+        // extent whose elevation was extrapolated beyond the data (code 2) or
+        // is a water level with the depth unknown (code 3).
+        std::vector<std::string> warnings;
+        if (!grid.source.empty()) {
+            std::size_t per_code[5] = {0, 0, 0, 0, 0}, wet[5] = {0, 0, 0, 0, 0}, all = 0;
+            for (std::size_t j = grid.j0; j < grid.j1; ++j)
+                for (std::size_t i = grid.i0; i < grid.i1; ++i) {
+                    const std::size_t k = j * grid.spec.nx + i;
+                    const std::uint8_t c = grid.source[k];
+                    ++all;
+                    ++per_code[c];
+                    if (fcols.count[k] > 0) ++wet[c];
+                }
+            auto share = [&](std::size_t m) { return all ? 100.0 * static_cast<double>(m) / static_cast<double>(all) : 0.0; };
+            nlohmann::json es = {{"columns", all}};
+            const char* names[5] = {"no_data", "data", "extrapolated", "water_level_only", "bathymetry"};
+            for (int c = 1; c <= 4; ++c)
+                es[names[c]] = {{"code", c}, {"columns", per_code[c]}, {"share_percent", share(per_code[c])},
+                                {"fluid_columns", wet[c]}};
+            r["elevation_source"] = es;
+            if (per_code[kSourceExtrapolated] + per_code[kSourceWaterLevel] > 0) {
+                std::string what;
+                auto part = [&](int c, const char* text) {
+                    if (!per_code[c]) return;
+                    what += (what.empty() ? "" : " and ") + with_commas(per_code[c]) + " (" + fixed(share(per_code[c]), 1) +
+                            " %) on " + text + " (elevation_source " + std::to_string(c) + ", " +
+                            with_commas(wet[c]) + " with fluid)";
+                };
+                part(kSourceExtrapolated, "elevation extrapolated beyond the data");
+                part(kSourceWaterLevel, "sea or water whose level is known but not its depth");
+                warnings.push_back("particles: warning: of the model's " + with_commas(all) + " columns, " + what +
+                                   ": their boundary particles stand on an invented ground; check the model there, or "
+                                   "give an extent without them or bathymetry");
+            }
+        }
+        r["warnings"] = warnings;
         r["bounds"] = {{"xmin", lo[0]}, {"ymin", lo[1]}, {"zmin", lo[2]},
                        {"xmax", hi[0]}, {"ymax", hi[1]}, {"zmax", hi[2]}};
         r["grid"] = {{"nx", grid.spec.nx}, {"ny", grid.spec.ny}, {"x0", grid.spec.x0}, {"y0", grid.spec.y0},
                      {"resampled", grid.resampled}};
+        // Per region: the water asked against the water made (issue 20 item 1).
+        const int ld = length_digits(d0);
+        const double cell = d0 * d0, cube = d0 * d0 * d0;
         nlohmann::json rj = nlohmann::json::array();
-        for (std::size_t k = 0; k < regions.size(); ++k)
+        std::vector<std::string> region_lines;
+        for (std::size_t k = 0; k < regions.size(); ++k) {
+            const FluidRegion& fr = regions[k];
+            const auto& f = fcols.figures[k];
+            const bool surface = fr.form == FluidRegion::Form::Surface;
+            const double made = static_cast<double>(fcols.per_region[k]) * cube;
+            const double dmade_min = f.layers_min * d0, dmade_max = f.layers_max * d0;
+            const double pct = f.volume_asked > 0 ? 100.0 * (made - f.volume_asked) / f.volume_asked : 0.0;
             rj.push_back({{"group", k + 1},
-                          {"form", regions[k].form == FluidRegion::Form::Surface ? "surface" : "depth"},
-                          {"box", regions[k].text},
-                          {"particles", fcols.per_region[k]}});
+                          {"form", surface ? "surface" : "depth"},
+                          {"box", fr.text},
+                          {"asked", fr.value},
+                          {"particles", fcols.per_region[k]},
+                          {"columns", f.columns},
+                          {"open_columns", f.open_columns},
+                          {"open_area", static_cast<double>(f.open_columns) * cell},
+                          {"surface", {{"min", f.surface_min}, {"max", f.surface_max}}},
+                          {"depth_asked", {{"min", f.depth_asked_min}, {"max", f.depth_asked_max}}},
+                          {"depth_made", {{"min", dmade_min}, {"max", dmade_max}}},
+                          {"layers", {{"min", f.layers_min}, {"max", f.layers_max}}},
+                          {"largest_depth_difference", f.largest_difference},
+                          {"volume_asked", f.volume_asked},
+                          {"volume_made", made},
+                          {"volume_difference", made - f.volume_asked},
+                          {"volume_difference_percent", pct},
+                          {"box_made", {{"xmin", f.made_box.xmin}, {"ymin", f.made_box.ymin},
+                                        {"xmax", f.made_box.xmax}, {"ymax", f.made_box.ymax}}}});
+            std::string line = "particles: fluid " + std::to_string(k + 1) + " (" +
+                               (surface ? "fluid-box " : "fluid-depth ") + fr.text + "): water surface " +
+                               range(f.surface_min, f.surface_max, ld, " m") + " over " +
+                               with_commas(f.open_columns) + " columns (" +
+                               significant(static_cast<double>(f.open_columns) * cell) + " m2); depth asked " +
+                               range(f.depth_asked_min, f.depth_asked_max, ld, " m") + ", made " +
+                               range(dmade_min, dmade_max, ld, " m") + " (" +
+                               range(f.layers_min, f.layers_max, 0, " layers") + "); volume asked " +
+                               significant(f.volume_asked) + " m3, made " + significant(made) + " m3 (" +
+                               (pct >= 0 ? "+" : "") + fixed(pct, 2) + " %); largest depth difference " +
+                               (f.largest_difference >= 0 ? "+" : "") + fixed(f.largest_difference, ld) + " m";
+            region_lines.push_back(line);
+        }
         r["fluid_regions"] = rj;
         r["peak_memory_bytes"] = peak;
         r["seconds_model"] = t_model;
@@ -184,6 +335,12 @@ private:
                        " fluid = " + with_commas(n) + " particles (d0 " + fixed(d0, 3) + " m, n0 " +
                        std::to_string(n0_) + ", " + std::to_string(grid.spec.nx) + " x " +
                        std::to_string(grid.spec.ny) + " columns" + (grid.resampled ? ", resampled" : "") + ")");
+        for (const auto& w : warnings) ctx.report.say(w);
+        if (!walls_line.empty()) ctx.report.say(walls_line);
+        if (!rounded_text.empty())
+            ctx.report.say("particles: rounded to whole columns of d0 = " + fixed(d0, length_digits(d0) + 1) +
+                           " m: " + rounded_text);
+        for (const auto& line : region_lines) ctx.report.say(line);
         ctx.report.say("particles: bounds x " + fixed(lo[0], 2) + " .. " + fixed(hi[0], 2) + ", y " +
                        fixed(lo[1], 2) + " .. " + fixed(hi[1], 2) + ", z " + fixed(lo[2], 2) + " .. " +
                        fixed(hi[2], 2) + " m");
@@ -195,7 +352,7 @@ private:
     int n0_ = 2;
     std::vector<double> extent_;
     std::vector<std::string> fluid_boxes_, fluid_depths_;
-    double clearance_ = 1.0;
+    double clearance_ = 0.5;
     std::string walls_;
     double wall_top_ = 0;
 };

@@ -32,7 +32,8 @@ set_tests_properties(particles_pv_sample_model PROPERTIES FIXTURES_SETUP particl
 if(PVPYTHON_EXECUTABLE)
   # 30 x 20 columns x 2 layers = 1200 boundary, 10 x 20 x 5 = 1000 fluid.
   add_test(NAME particles_pvpython_point_count
-           COMMAND ${PVPYTHON_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/pv_point_count.py ${_pv_file}.xmf 2200 1200 1000)
+           COMMAND ${PVPYTHON_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/pv_point_count.py ${_pv_file}.xmf 2200 1200 1000
+                   --normals)
 else()
   message(WARNING "pvpython not found: particles_pvpython_point_count will fail; install ParaView (tools/setup --deps)")
   add_test(NAME particles_pvpython_point_count
@@ -46,4 +47,14 @@ if(TARGET cmdconvert AND TARGET cmd_reader_dmd AND TARGET cmd_writer_cmd)
   cmd_add_test(NAME particles_dm_e2e_test SOURCES test_particles_dm_e2e.cpp)
   add_dependencies(particles_dm_e2e_test cmdconvert cmd_reader_dmd cmd_writer_cmd cmd_writer_particles)
   target_include_directories(particles_dm_e2e_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+endif()
+
+# The README's worked example (a laboratory tank from a hand-written CMD
+# file): doc/tank_cmd.py, cmdconvert and 5 steps of cmdsolve, checking the
+# lines the README shows.
+if(TARGET cmdconvert AND TARGET cmdsolve AND TARGET cmd_reader_cmd AND TARGET cmd_solver_sph)
+  add_test(NAME particles_tank_example
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tank_example.sh ${CMAKE_CURRENT_BINARY_DIR}/tank_example)
+  set_tests_properties(particles_tank_example PROPERTIES TIMEOUT 300
+                       ENVIRONMENT "CMDHUB_PLUGIN_PATH=${CMDHUB_PLUGIN_BUILD_DIR};OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1;MPIEXEC=${MPIEXEC_EXECUTABLE};CMDSOLVE=$<TARGET_FILE:cmdsolve>;CMDCONVERT=$<TARGET_FILE:cmdconvert>")
 endif()

@@ -1,7 +1,9 @@
 // The particles writer as cmdconvert runs it: loaded through the registry,
 // writing a real HDF5 particle file that is read back. Expected values come
 // from the paper's rule evaluated by brute force (particle_test_support.hpp)
-// or from counts worked out by hand for simple cities.
+// or from counts worked out by hand for simple cities. Heights are surfaces
+// (particle schema 2): a column's top boundary particle stands d0/2 below its
+// Z = z + h, a fluid region's top particle d0/2 below its water surface.
 #include <cmath>
 #include <random>
 #include <set>
@@ -76,7 +78,7 @@ TEST(ParticlesWriter, FlatGroundGivesExactlyN0Layers) {
             auto cols = pt::by_column(run.p, cmd::kBoundary, z.spec);
             for (std::size_t k = 0; k < z.spec.size(); ++k) {
                 ASSERT_EQ(cols.z[k].size(), static_cast<std::size_t>(n0));
-                for (int a = 0; a < n0; ++a) EXPECT_NEAR(cols.z[k][a], z0 - a * d0, kTol);
+                for (int a = 0; a < n0; ++a) EXPECT_NEAR(cols.z[k][a], z0 - (a + 0.5) * d0, kTol);
             }
             std::set<std::uint64_t> ids(run.p.id.begin(), run.p.id.end());
             EXPECT_EQ(ids.size(), run.p.size()) << "ids must be unique";
@@ -107,19 +109,21 @@ TEST(ParticlesWriter, BoxBuildingWallsAreN0Thick) {
                 const bool wall = in && std::min(di, dj) < n0;
                 std::vector<double> want;
                 if (!in) {
-                    for (int a = 0; a < n0; ++a) want.push_back(z0 - a);
+                    for (int a = 0; a < n0; ++a) want.push_back(z0 - a - 0.5);
                 } else if (wall) {
-                    // Roof at z0 + H down to z0 - (n0 - 1): H + n0 particles.
-                    for (int a = 0; a < static_cast<int>(H) + n0; ++a) want.push_back(z0 + H - a);
+                    // Roof surface at z0 + H, particles from d0/2 below it down to
+                    // the ground's lowest layer z0 - (n0 - 1/2): H + n0 particles.
+                    for (int a = 0; a < static_cast<int>(H) + n0; ++a) want.push_back(z0 + H - a - 0.5);
                     ++wall_columns;
                 } else {
-                    for (int a = 0; a < n0; ++a) want.push_back(z0 + H - a);
+                    for (int a = 0; a < n0; ++a) want.push_back(z0 + H - a - 0.5);
                 }
                 expect_column(got, want, "n0 " + std::to_string(n0) + " (" + std::to_string(i) + "," +
                                              std::to_string(j) + ")");
-                // Building particles above ground carry the building id, the rest ground.
+                // Building particles above the ground surface carry the building
+                // id (H of them in a wall column), the rest are ground.
                 for (std::size_t a = 0; a < got.size(); ++a)
-                    EXPECT_EQ(cols.group[j * 40 + i][a], in && got[a] > z0 - 0.5 ? 42 : 0);
+                    EXPECT_EQ(cols.group[j * 40 + i][a], in && got[a] > z0 ? 42 : 0);
             }
         // The wall ring: footprint minus its interior shrunk by n0 on each side.
         const std::size_t ring = 15 * 12 - (15 - 2 * n0) * (12 - 2 * n0);
@@ -130,28 +134,54 @@ TEST(ParticlesWriter, BoxBuildingWallsAreN0Thick) {
         for (std::size_t q = 0; q < run.p.size(); ++q) {
             const double x = run.p.x[q], y = run.p.y[q];
             const bool interior = x > bi0 + n0 && x < bi1 - n0 && y > bj0 + n0 && y < bj1 - n0;
-            if (interior) EXPECT_GT(run.p.z[q], z0 + H - n0 + 0.5) << x << "," << y;
+            if (interior) EXPECT_GT(run.p.z[q], z0 + H - n0) << x << "," << y;
         }
     }
 }
 
-// The neighbourhood is clipped at the model edge: a building on the edge gets
-// no wall facing out of the model (there is nothing outside to hold back).
-TEST(ParticlesWriter, NeighbourhoodIsClippedAtTheModelEdge) {
+// A building cut by the model's edge is closed there (issue 15 item 3):
+// beyond the edge the ground continues, the building does not, so the cut
+// side gets a wall n0 thick down to the ground's lowest layer like any other
+// side (the old writer clipped the neighbourhood and left it an open shell).
+// Building columns [0, 8) x [0, 6) of a 20 x 6 model: it is cut on x-, y-
+// and y+; only columns [2, 6) x [2, 4) are more than n0 from the ground.
+TEST(ParticlesWriter, BuildingsCutByTheExtentAreClosed) {
     const int n0 = 2;
-    BoxCity c(20, 6, 1.0, 0.0f, 0, 8, 0, 6, 5.0f);  // building spans the full y range and touches x = 0
+    BoxCity c(20, 6, 1.0, 0.0f, 0, 8, 0, 6, 5.0f);
     auto run = pt::run_writer(pt::city(c.z, c.h), {{"d0", "1"}, {"n0", "2"}}, "edge.h5");
     auto cols = pt::by_column(run.p, cmd::kBoundary, c.z.spec);
     for (std::size_t j = 0; j < 6; ++j)
         for (std::size_t i = 0; i < 20; ++i) {
-            std::size_t want = i < 8 ? (i >= 8 - n0 ? 5 + n0 : n0) : n0;
+            const bool interior = i >= 2 && i < 6 && j >= 2 && j < 4;
+            const std::size_t want = i < 8 ? (interior ? n0 : 5 + n0) : n0;
             EXPECT_EQ(cols.at(i, j).size(), want) << i << "," << j;
         }
+    // Cut through the middle of a building by --particles.extent: the same.
+    BoxCity big(30, 20, 1.0, 0.0f, 5, 15, 5, 15, 6.0f);
+    auto cut = pt::run_writer(pt::city(big.z, big.h), {{"d0", "1"}, {"extent", "10,0,30,20"}}, "cut.h5");
+    auto cc = pt::by_column(cut.p, cmd::kBoundary, pt::spec(20, 20, 1.0, 10, 0));
+    for (std::size_t j = 5; j < 15; ++j) {
+        EXPECT_EQ(cc.at(0, j).size(), 6u + n0) << "the cut side's wall, row " << j;
+        EXPECT_EQ(cc.at(1, j).size(), 6u + n0) << "the cut side's wall, row " << j;
+        EXPECT_NEAR(cc.at(0, j).back(), -1.5, kTol) << "down to the ground's lowest layer";
+    }
+    EXPECT_EQ(cc.at(2, 10).size(), static_cast<std::size_t>(n0)) << "the interior has the roof only";
+    // The cut side's wall faces out of the model: its normals point to -x.
+    std::size_t seen = 0;
+    for (std::size_t q = 0; q < cut.p.size(); ++q)
+        if (cut.p.kind[q] == cmd::kBoundary && std::abs(cut.p.x[q] - 10.5) < 1e-9 && std::abs(cut.p.y[q] - 10.5) < 1e-9 &&
+            std::abs(cut.p.z[q] - 2.5) < 1e-9) {
+            EXPECT_NEAR(cut.p.normal_x[q], -0.5, 1e-7);
+            EXPECT_NEAR(cut.p.normal_z[q], 0.0, 1e-7);
+            ++seen;
+        }
+    EXPECT_EQ(seen, 1u);
 }
 
 TEST(ParticlesWriter, FluidBoxFillsLatticeUpToTheSurface) {
-    // Flat ground at 2 m, d0 = 1, surface 7.5: levels 7.5, 6.5, 5.5, 4.5, 3.5
-    // (3.0 is the ground plus the clearance of 1 d0): 5 per column.
+    // Flat ground at 2 m, d0 = 1, water surface 7.5: levels 7.0, 6.0, 5.0,
+    // 4.0, 3.0 (the top d0/2 below the surface; 2.0 is below the ground plus
+    // the clearance of d0/2): 5 per column, a depth of 5 m for the 5.5 asked.
     cmd::GridLayer z("elevation", pt::spec(30, 20, 1.0), 2.0f), h("building_height", z.spec, 0.0f);
     auto run = pt::run_writer(pt::city(z, h), {{"d0", "1"}, {"fluid-box", "5,5,15,10,7.5"}}, "fluid.h5");
     auto fl = pt::by_column(run.p, cmd::kFluid, z.spec);
@@ -164,7 +194,7 @@ TEST(ParticlesWriter, FluidBoxFillsLatticeUpToTheSurface) {
                 EXPECT_TRUE(fl.at(i, j).empty());
                 continue;
             }
-            expect_column(fl.at(i, j), {7.5, 6.5, 5.5, 4.5, 3.5}, "fluid column");
+            expect_column(fl.at(i, j), {7.0, 6.0, 5.0, 4.0, 3.0}, "fluid column");
             for (auto g : fl.group[j * 30 + i]) EXPECT_EQ(g, 1);
             n += 5;
         }
@@ -177,15 +207,30 @@ TEST(ParticlesWriter, FluidBoxFillsLatticeUpToTheSurface) {
 
 TEST(ParticlesWriter, FluidClearanceIsConfigurable) {
     cmd::GridLayer z("elevation", pt::spec(10, 10, 1.0), 0.0f), h("building_height", z.spec, 0.0f);
-    // Clearance 2 d0: levels 6, 5, 4, 3, 2 over ground 0.
+    // Water surface 6 over ground 0: the default clearance (d0/2 from the
+    // ground surface) gives 6 layers, 5.5 .. 0.5, the lowest resting on the
+    // ground; clearance 2 d0: centres at least 2 m up, 5.5 .. 2.5.
+    auto dflt = pt::run_writer(pt::city(z, h), {{"d0", "1"}, {"fluid-box", "0,0,10,10,6"}}, "clear0.h5");
+    auto fd = pt::by_column(dflt.p, cmd::kFluid, z.spec);
+    for (std::size_t k = 0; k < 100; ++k) expect_column(fd.z[k], {5.5, 4.5, 3.5, 2.5, 1.5, 0.5}, "clearance 1/2");
     auto run = pt::run_writer(pt::city(z, h), {{"d0", "1"}, {"fluid-box", "0,0,10,10,6"}, {"fluid-clearance", "2"}},
                               "clear.h5");
     auto fl = pt::by_column(run.p, cmd::kFluid, z.spec);
-    for (std::size_t k = 0; k < 100; ++k) expect_column(fl.z[k], {6, 5, 4, 3, 2}, "clearance 2");
+    for (std::size_t k = 0; k < 100; ++k) expect_column(fl.z[k], {5.5, 4.5, 3.5, 2.5}, "clearance 2");
+    // A depth that is not a whole number of d0, 5.7 m: rounded down to 5
+    // layers by default (the lowest 1.2 m up), to the nearest, 6, with
+    // clearance 0 (the lowest centre 0.2 m up, its cube 0.3 m into the ground).
+    auto down = pt::run_writer(pt::city(z, h), {{"d0", "1"}, {"fluid-box", "0,0,10,10,5.7"}}, "clear57.h5");
+    auto fdn = pt::by_column(down.p, cmd::kFluid, z.spec);
+    for (std::size_t k = 0; k < 100; ++k) expect_column(fdn.z[k], {5.2, 4.2, 3.2, 2.2, 1.2}, "5.7 m, clearance 1/2");
+    auto nearest = pt::run_writer(pt::city(z, h), {{"d0", "1"}, {"fluid-box", "0,0,10,10,5.7"}, {"fluid-clearance", "0"}},
+                                  "clear57n.h5");
+    auto fn = pt::by_column(nearest.p, cmd::kFluid, z.spec);
+    for (std::size_t k = 0; k < 100; ++k) expect_column(fn.z[k], {5.2, 4.2, 3.2, 2.2, 1.2, 0.2}, "5.7 m, clearance 0");
 }
 
 TEST(ParticlesWriter, FluidDepthFollowsTheGround) {
-    // Ground rises 0.3 m per column; depth 3 m: levels z + 3, z + 2, z + 1.
+    // Ground rises 0.3 m per column; depth 3 m: levels z + 2.5, z + 1.5, z + 0.5.
     cmd::GridLayer z("elevation", pt::spec(12, 8, 1.0)), h("building_height", z.spec, 0.0f);
     for (std::size_t j = 0; j < 8; ++j)
         for (std::size_t i = 0; i < 12; ++i) z.at(i, j) = 0.3f * static_cast<float>(i);
@@ -195,65 +240,143 @@ TEST(ParticlesWriter, FluidDepthFollowsTheGround) {
         for (std::size_t i = 0; i < 12; ++i) {
             const double g = static_cast<double>(z.at(i, j));
             if (i < 6)
-                expect_column(fl.at(i, j), {g + 3, g + 2, g + 1}, "depth column");
+                expect_column(fl.at(i, j), {g + 2.5, g + 1.5, g + 0.5}, "depth column");
             else
                 EXPECT_TRUE(fl.at(i, j).empty());
         }
     EXPECT_EQ(pt::count_kind(run.p, cmd::kFluid), 6u * 8u * 3u);
 }
 
-// Side walls: the outer n0 columns of x-, y- and y+ raised to the wall top
-// (default: the water surface 7.5 + 2 d0 = 9.5), ground there, no fluid in
-// them, the x+ side left open; a building in a wall column is replaced by
-// the wall; bad sides are errors naming the option.
-TEST(ParticlesWriter, SideWallsCloseTheGivenSides) {
-    BoxCity c(20, 12, 1.0, 2.0f, 0, 3, 4, 6, 5.0f);  // a 5 m building across the x- wall's columns
+// Side walls stand outside the extent: n0 columns of ground at the wall top
+// (default: the water surface 7.5 + 2 d0 = 9.5) beyond x-, y- and y+, the
+// corners between them too; the extent's columns are as without walls (a
+// building on its edge stays), the water fills the whole extent up to the
+// walls' inner faces and none is in the walls; the x+ side is left open; the
+// report says where each wall stands. Bad sides are errors naming the option.
+TEST(ParticlesWriter, SideWallsStandOutsideTheExtent) {
+    BoxCity c(20, 12, 1.0, 2.0f, 0, 3, 4, 6, 5.0f);  // a 5 m building on the x- edge
     auto run = pt::run_writer(pt::city(c.z, c.h, &c.id),
                               {{"d0", "1"}, {"fluid-box", "0,0,10,12,7.5"}, {"walls", "x-, y- y+"}}, "walls.h5");
-    auto bc = pt::by_column(run.p, cmd::kBoundary, c.z.spec);
-    auto fl = pt::by_column(run.p, cmd::kFluid, c.z.spec);
-    for (std::size_t j = 0; j < 12; ++j)
-        for (std::size_t i = 0; i < 20; ++i) {
-            const bool wall = i < 2 || j < 2 || j >= 10;
-            const bool building = !wall && i < 3 && j >= 4 && j < 6;
+    // The model: x in [-2, 20), y in [-2, 14), 22 x 16 columns.
+    const auto ms = pt::spec(22, 16, 1.0, -2, -2);
+    auto bc = pt::by_column(run.p, cmd::kBoundary, ms);
+    auto fl = pt::by_column(run.p, cmd::kFluid, ms);
+    ASSERT_EQ(bc.misplaced + fl.misplaced, 0u);
+    std::size_t fluid_columns = 0;
+    for (std::size_t j = 0; j < 16; ++j)
+        for (std::size_t i = 0; i < 22; ++i) {
+            const double x = ms.xc(i), y = ms.yc(j);
+            const bool wall = x < 0 || y < 0 || y > 12;
+            const bool building = !wall && x < 3 && y > 4 && y < 6;
             const double top = wall ? 9.5 : building ? 7.0 : 2.0;
-            ASSERT_FALSE(bc.at(i, j).empty());
-            EXPECT_NEAR(bc.at(i, j).front(), top, kTol) << i << "," << j;
-            if (wall) EXPECT_TRUE(fl.at(i, j).empty()) << i << "," << j;
-            if (!wall && !building && i < 10) EXPECT_EQ(fl.at(i, j).size(), 5u) << i << "," << j;
+            ASSERT_FALSE(bc.at(i, j).empty()) << x << "," << y;
+            EXPECT_NEAR(bc.at(i, j).front(), top - 0.5, kTol) << x << "," << y;
+            if (wall) EXPECT_TRUE(fl.at(i, j).empty()) << x << "," << y;
+            if (!wall && !building && x < 10) {
+                EXPECT_EQ(fl.at(i, j).size(), 5u) << x << "," << y;
+                ++fluid_columns;
+            }
         }
-    // The building's columns in the wall (lower than it) are wall, group 0
-    // (the ground); the rest of it stays a building. A building taller than
-    // the wall would stay.
+    EXPECT_EQ(fluid_columns, 10u * 12u - 3u * 2u);
     for (std::size_t q = 0; q < run.p.size(); ++q)
-        if (run.p.kind[q] == cmd::kBoundary && run.p.x[q] < 2 && run.p.y[q] > 4 && run.p.y[q] < 6)
-            EXPECT_EQ(run.p.group[q], 0);
-    EXPECT_EQ(run.report["particles"]["walls"]["sides"].get<std::string>(), "x- y- y+");
-    EXPECT_NEAR(run.report["particles"]["walls"]["top"].get<double>(), 9.5, kTol);
-    // A wall top given: 20 m.
+        if (run.p.kind[q] == cmd::kBoundary && run.p.x[q] < 0) EXPECT_EQ(run.p.group[q], 0) << "walls are ground";
+    const auto& w = run.report["particles"]["walls"];
+    EXPECT_EQ(w["sides"].get<std::string>(), "x- y- y+");
+    EXPECT_NEAR(w["top"].get<double>(), 9.5, kTol);
+    EXPECT_NEAR(w["thickness"].get<double>(), 2.0, kTol);
+    ASSERT_EQ(w["faces"].size(), 3u);
+    EXPECT_EQ(w["faces"][0]["side"].get<std::string>(), "x-");
+    EXPECT_NEAR(w["faces"][0]["inner_face"].get<double>(), 0.0, kTol);
+    EXPECT_NEAR(w["faces"][0]["outer_face"].get<double>(), -2.0, kTol);
+    EXPECT_NEAR(w["faces"][2]["inner_face"].get<double>(), 12.0, kTol);
+    EXPECT_NEAR(w["faces"][2]["outer_face"].get<double>(), 14.0, kTol);
+    const auto& e = run.report["particles"]["extent"];
+    EXPECT_NEAR(e["xmin"].get<double>(), 0.0, kTol);
+    EXPECT_NEAR(e["ymax"].get<double>(), 12.0, kTol);
+    EXPECT_EQ(e["columns_x"].get<std::size_t>(), 20u);
+    bool said = false;
+    for (const auto& l : run.report["summary"])
+        said |= l.get<std::string>() ==
+                "particles: walls outside the extent, 2 columns (2.0 m) thick, top at z = 9.5 m: x- x -2.0 .. 0.0, "
+                "y- y -2.0 .. 0.0, y+ y 12.0 .. 14.0 m (inner faces on the extent's edges)";
+    EXPECT_TRUE(said) << run.report["summary"].dump();
+    // A wall top given: 20 m; the building on the x- edge is not walled.
     auto high = pt::run_writer(pt::city(c.z, c.h, &c.id),
                                {{"d0", "1"}, {"fluid-box", "0,0,10,12,7.5"}, {"walls", "y+"}, {"wall-top", "20"}},
                                "walls20.h5");
-    auto hb = pt::by_column(high.p, cmd::kBoundary, c.z.spec);
-    EXPECT_NEAR(hb.at(5, 11).front(), 20.0, kTol);
-    EXPECT_NEAR(hb.at(5, 9).front(), 2.0, kTol);
-    EXPECT_NEAR(hb.at(0, 5).front(), 7.0, kTol);  // x- not walled: the building stands
-    // Bad sides, and walls thicker than half the model, name the option.
-    cmd::GridLayer sz("elevation", pt::spec(4, 12, 1.0), 0.0f), sh("building_height", sz.spec, 0.0f);
-    const std::vector<std::tuple<cmd::Dataset, std::string, std::string>> bad = {
-        {pt::city(c.z, c.h, &c.id), "x- z+", "unknown side 'z+'"},
-        {pt::city(sz, sh), "x+", "too small for walls 2 columns thick"}};
-    for (const auto& [data, walls, why] : bad) {
-        const std::string msg = pt::write_error(data, {{"d0", "1"}, {"fluid-box", "0,0,4,12,7.5"}, {"walls", walls}},
-                                                pt::scratch("bad_walls.h5"));
-        EXPECT_NE(msg.find("particles.walls: "), std::string::npos) << msg;
-        EXPECT_NE(msg.find(why), std::string::npos) << msg;
-    }
+    auto hb = pt::by_column(high.p, cmd::kBoundary, pt::spec(20, 14, 1.0));
+    EXPECT_NEAR(hb.at(5, 12).front(), 19.5, kTol);
+    EXPECT_NEAR(hb.at(5, 13).front(), 19.5, kTol);
+    EXPECT_NEAR(hb.at(5, 11).front(), 1.5, kTol);
+    EXPECT_NEAR(hb.at(0, 5).front(), 6.5, kTol);
+    // A model one column wide can be walled (the walls are outside it).
+    cmd::GridLayer sz("elevation", pt::spec(1, 12, 1.0), 0.0f), sh("building_height", sz.spec, 0.0f);
+    auto thin = pt::run_writer(pt::city(sz, sh), {{"d0", "1"}, {"fluid-box", "0,0,1,12,3"}, {"walls", "x- x+"}},
+                               "walls_thin.h5");
+    EXPECT_EQ(pt::count_kind(thin.p, cmd::kFluid), 12u * 3u);
+    // Bad sides name the option.
+    const std::string msg = pt::write_error(pt::city(c.z, c.h, &c.id),
+                                            {{"d0", "1"}, {"fluid-box", "0,0,4,12,7.5"}, {"walls", "x- z+"}},
+                                            pt::scratch("bad_walls.h5"));
+    EXPECT_NE(msg.find("particles.walls: unknown side 'z+'"), std::string::npos) << msg;
+}
+
+// A tank drawn as the extent, 3.22 x 1 m at d0 = 0.02 m, walled on every
+// side: the water fills exactly the 161 x 50 columns of the extent, the
+// walls' inner faces are its edges (their normals point into the tank), and
+// nothing is reported rounded. An extent 3.23 m long (not whole columns) and
+// a fluid box 1.228 m long are reported rounded to 3.22 and 1.22 m.
+TEST(ParticlesWriter, TankWallsAndRoundedLengths) {
+    const double d0 = 0.02;
+    cmd::GridLayer z("elevation", pt::spec(161, 50, d0), 0.0f), h("building_height", z.spec, 0.0f);
+    auto run = pt::run_writer(pt::city(z, h), {{"d0", "0.02"}, {"fluid-box", "0,0,3.22,1,0.2"},
+                                               {"walls", "x- x+ y- y+"}, {"wall-top", "0.3"}},
+                              "tank.h5");
+    const auto ms = pt::spec(165, 54, d0, -0.04, -0.04);
+    auto fl = pt::by_column(run.p, cmd::kFluid, ms);
+    auto bc = pt::by_column(run.p, cmd::kBoundary, ms);
+    ASSERT_EQ(fl.misplaced + bc.misplaced, 0u);
+    std::size_t columns = 0;
+    for (std::size_t j = 0; j < 54; ++j)
+        for (std::size_t i = 0; i < 165; ++i) {
+            const bool in = i >= 2 && i < 163 && j >= 2 && j < 52;
+            EXPECT_EQ(fl.at(i, j).size(), in ? 10u : 0u) << i << "," << j;
+            EXPECT_NEAR(bc.at(i, j).front(), in ? -0.01 : 0.29, 1e-9) << i << "," << j;
+            columns += in && !fl.at(i, j).empty();
+        }
+    EXPECT_EQ(columns, 161u * 50u);
+    EXPECT_TRUE(run.report["particles"]["rounded"].empty()) << run.report["particles"]["rounded"].dump();
+    // The x- wall's inner column, at z = 0.09: its normal points into the tank, to the face at x = 0.
+    for (std::size_t q = 0; q < run.p.size(); ++q)
+        if (run.p.kind[q] == cmd::kBoundary && std::abs(run.p.x[q] + 0.01) < 1e-9 && std::abs(run.p.y[q] - 0.51) < 1e-9 &&
+            std::abs(run.p.z[q] - 0.09) < 1e-9) {
+            EXPECT_NEAR(run.p.normal_x[q], 0.01, 1e-7);
+            EXPECT_NEAR(run.p.normal_y[q], 0.0, 1e-7);
+            EXPECT_NEAR(run.p.normal_z[q], 0.0, 1e-7);
+        }
+    // Rounded: the extent 3.23 m long on a 3.3 m grid, the fluid box 1.228 m long.
+    cmd::GridLayer z2("elevation", pt::spec(165, 50, d0), 0.0f), h2("building_height", z2.spec, 0.0f);
+    auto r2 = pt::run_writer(pt::city(z2, h2), {{"d0", "0.02"}, {"extent", "0,0,3.23,1"},
+                                                 {"fluid-box", "0,0,1.228,1,0.2"}},
+                             "tank_rounded.h5");
+    const auto& rd = r2.report["particles"]["rounded"];
+    ASSERT_EQ(rd.size(), 2u) << rd.dump();
+    EXPECT_EQ(rd[0]["what"].get<std::string>(), "extent x");
+    EXPECT_NEAR(rd[0]["asked"][1].get<double>(), 3.23, 1e-9);
+    EXPECT_NEAR(rd[0]["made"][1].get<double>(), 3.22, 1e-9);
+    EXPECT_EQ(rd[1]["what"].get<std::string>(), "fluid 1 box x");
+    EXPECT_NEAR(rd[1]["made"][1].get<double>(), 1.22, 1e-9);
+    bool said = false;
+    for (const auto& l : r2.report["summary"])
+        said |= l.get<std::string>() ==
+                "particles: rounded to whole columns of d0 = 0.0200 m: extent x 0.000 .. 3.230 -> 0.000 .. 3.220 m; "
+                "fluid 1 box x 0.000 .. 1.228 -> 0.000 .. 1.220 m";
+    EXPECT_TRUE(said) << r2.report["summary"].dump();
 }
 
 TEST(ParticlesWriter, FluidNeverInsideABuilding) {
     // Building of height 4 on ground 2 (roof 6) under water up to 7.5: over
-    // the roof only the level 7.5 is at least d0 above it.
+    // the roof only the level 7.0 is at least d0/2 above it.
     BoxCity c(20, 20, 1.0, 2.0f, 5, 10, 5, 10, 4.0f);
     auto run = pt::run_writer(pt::city(c.z, c.h), {{"d0", "1"}, {"fluid-box", "0,0,20,20,7.5"}}, "roof.h5");
     auto fl = pt::by_column(run.p, cmd::kFluid, c.z.spec);
@@ -261,9 +384,9 @@ TEST(ParticlesWriter, FluidNeverInsideABuilding) {
         for (std::size_t i = 0; i < 20; ++i) {
             const bool in = i >= 5 && i < 10 && j >= 5 && j < 10;
             if (in)
-                expect_column(fl.at(i, j), {7.5}, "over the roof");
+                expect_column(fl.at(i, j), {7.0}, "over the roof");
             else
-                expect_column(fl.at(i, j), {7.5, 6.5, 5.5, 4.5, 3.5}, "over the ground");
+                expect_column(fl.at(i, j), {7.0, 6.0, 5.0, 4.0, 3.0}, "over the ground");
         }
     // Water below the roof: no fluid over the building at all.
     auto low = pt::run_writer(pt::city(c.z, c.h), {{"d0", "1"}, {"fluid-box", "0,0,20,20,6.5"}}, "roof2.h5");
@@ -283,15 +406,31 @@ TEST(ParticlesWriter, SeveralRegionsFirstOneWins) {
     for (std::size_t j = 0; j < 10; ++j)
         for (std::size_t i = 0; i < 20; ++i) {
             if (i < 10) {
-                expect_column(fl.at(i, j), {3, 2, 1}, "region 1");
+                expect_column(fl.at(i, j), {2.5, 1.5, 0.5}, "region 1");
                 for (auto g : fl.group[j * 20 + i]) EXPECT_EQ(g, 1);
             } else {
-                expect_column(fl.at(i, j), {2, 1}, "region 2");
+                expect_column(fl.at(i, j), {1.5, 0.5}, "region 2");
                 for (auto g : fl.group[j * 20 + i]) EXPECT_EQ(g, 2);
             }
         }
     EXPECT_EQ(run.report["particles"]["fluid_regions"][0]["particles"].get<std::size_t>(), 300u);
     EXPECT_EQ(run.report["particles"]["fluid_regions"][1]["particles"].get<std::size_t>(), 200u);
+    // A column belongs to the first region whose water surface is above it,
+    // even where that water is too shallow for a particle (0.2 m at d0 = 1
+    // over ground 1.8 for x < 5): the second region does not fill it.
+    cmd::GridLayer z2("elevation", pt::spec(20, 10, 1.0), 0.0f);
+    for (std::size_t j = 0; j < 10; ++j)
+        for (std::size_t i = 0; i < 5; ++i) z2.at(i, j) = 1.8f;
+    auto shallow = pt::run_writer(pt::city(z2, h),
+                                  {{"d0", "1"}, {"fluid-box", "0,0,10,10,2"}, {"fluid-box", "0,0,20,10,3"}}, "two2.h5");
+    auto fs = pt::by_column(shallow.p, cmd::kFluid, z2.spec);
+    for (std::size_t j = 0; j < 10; ++j)
+        for (std::size_t i = 0; i < 20; ++i)
+            EXPECT_EQ(fs.at(i, j).size(), i < 5 ? 0u : (i < 10 ? 2u : 3u)) << i << "," << j;
+    const auto& r1 = shallow.report["particles"]["fluid_regions"][0];
+    EXPECT_EQ(r1["open_columns"].get<std::size_t>(), 100u);
+    EXPECT_NEAR(r1["volume_asked"].get<double>(), 50 * 0.2 + 50 * 2.0, 1e-5);
+    EXPECT_EQ(r1["layers"]["min"].get<std::size_t>(), 0u);
 }
 
 // Random terrain with buildings under deep water: (a) no fluid particle
@@ -330,7 +469,7 @@ TEST(ParticlesWriter, NoFluidNearBoundaryAndNoLeakPath) {
                 if (water.empty()) continue;
                 const auto& own = bc.at(i, j);
                 ASSERT_FALSE(own.empty());
-                const double floor_z = own.front();  // the fluid column's surface Z
+                const double floor_z = own.front();  // the fluid column's top boundary particle, Z - d0/2
                 EXPECT_GE(water.back() - floor_z, d0 - kTol);
                 for (long dj = -n0; dj <= n0; ++dj)
                     for (long di = -n0; di <= n0; ++di) {
@@ -364,7 +503,7 @@ TEST(ParticlesWriter, CoarseGridsAreResampledToD0) {
     auto cols = pt::by_column(run.p, cmd::kBoundary, pt::spec(40, 24, 1.0));
     EXPECT_EQ(cols.misplaced, 0u);
     EXPECT_EQ(cols.at(10, 8).size(), 8u);
-    EXPECT_NEAR(cols.at(10, 8).front(), 7.0, kTol);
+    EXPECT_NEAR(cols.at(10, 8).front(), 6.5, kTol);
     EXPECT_EQ(cols.at(9, 8).size(), 2u);
     EXPECT_EQ(cols.group[8 * 40 + 10].front(), 5);
 }
@@ -383,8 +522,8 @@ TEST(ParticlesWriter, ExtentCropsTheModel) {
     EXPECT_DOUBLE_EQ(b["xmin"].get<double>(), 1005.5);
     EXPECT_DOUBLE_EQ(b["xmax"].get<double>(), 1014.5);
     EXPECT_DOUBLE_EQ(b["ymin"].get<double>(), 2002.5);
-    EXPECT_DOUBLE_EQ(b["zmin"].get<double>(), -1.0);
-    EXPECT_DOUBLE_EQ(b["zmax"].get<double>(), 0.0);
+    EXPECT_DOUBLE_EQ(b["zmin"].get<double>(), -1.5);
+    EXPECT_DOUBLE_EQ(b["zmax"].get<double>(), -0.5);
 }
 
 TEST(ParticlesWriter, FileAttributesAndReport) {
@@ -401,7 +540,7 @@ TEST(ParticlesWriter, FileAttributesAndReport) {
     const auto& r = run.report["particles"];
     EXPECT_EQ(r["boundary"].get<std::size_t>(), pt::count_kind(run.p, cmd::kBoundary));
     EXPECT_EQ(r["fluid"].get<std::size_t>(), pt::count_kind(run.p, cmd::kFluid));
-    // 4 x 4 columns, levels 3, 2.5, 2, 1.5 (>= ground 1 + clearance 0.5).
+    // 4 x 4 columns, levels 2.75, 2.25, 1.75, 1.25 (>= ground 1 + clearance 0.25).
     EXPECT_EQ(r["fluid"].get<std::size_t>(), 16u * 4u);
     EXPECT_GT(r["peak_memory_bytes"].get<std::size_t>(), 0u);
     EXPECT_GE(r["seconds"].get<double>(), 0.0);
@@ -453,7 +592,7 @@ TEST(ParticlesWriter, BadInputFailsWithoutOutput) {
         {"fluid box far outside", &good, {{"fluid-box", "1e300,1e300,2e300,2e300,3"}}, "holds no particle column"},
         {"fluid below ground", &good, {{"fluid-box", "0,0,5,5,0.5"}}, "makes no fluid particle"},
         {"negative depth", &good, {{"fluid-depth", "0,0,5,5,-2"}}, "depth must be positive"},
-        {"clearance too small", &good, {{"fluid-clearance", "0.2"}, {"fluid-box", "0,0,5,5,3"}}, "at least 0.5"},
+        {"clearance negative", &good, {{"fluid-clearance", "-0.1"}, {"fluid-box", "0,0,5,5,3"}}, "at least 0"},
     };
     for (const auto& c : cases) {
         const auto out = pt::scratch(std::string("bad_") + std::to_string(&c - cases) + ".h5");
@@ -464,4 +603,344 @@ TEST(ParticlesWriter, BadInputFailsWithoutOutput) {
         EXPECT_FALSE(std::filesystem::exists(out)) << c.name;
         EXPECT_FALSE(std::filesystem::exists(out.string() + ".xmf")) << c.name;
     }
+}
+
+// ------------------------------------------------------------------ normals
+
+namespace {
+
+// The normal written for every boundary particle of a run, against the brute
+// force (particle_test_support.hpp) on the grids; fluid particles have none.
+// `beyond` is the top of the solid beyond the model's edge next to edge
+// column (i, j).
+template <class Beyond>
+void expect_normals_match_brute_force(const pt::Run& run, const cmd::GridLayer& z, const cmd::GridLayer& h,
+                                      Beyond beyond, const std::string& what) {
+    const cmd::GridSpec& s = z.spec;
+    auto top = [&](std::size_t i, std::size_t j) {
+        return static_cast<double>(z.at(i, j)) + static_cast<double>(h.at(i, j));
+    };
+    ASSERT_TRUE(run.p.has_normals()) << what;
+    ASSERT_EQ(run.p.normal_x.size(), run.p.size()) << what;
+    std::size_t checked = 0;
+    for (std::size_t q = 0; q < run.p.size(); ++q) {
+        const double gx = run.p.normal_x[q], gy = run.p.normal_y[q], gz = run.p.normal_z[q];
+        if (run.p.kind[q] == cmd::kFluid) {
+            ASSERT_EQ(gx, 0.0) << what;
+            ASSERT_EQ(gy, 0.0) << what;
+            ASSERT_EQ(gz, 0.0) << what;
+            continue;
+        }
+        const pt::Vec3 want = pt::brute_force_normal(s, top, beyond, run.p.x[q], run.p.y[q], run.p.z[q]);
+        // float32 on disk
+        const double tol = 1e-6 * (1 + std::abs(want.x) + std::abs(want.y) + std::abs(want.z));
+        ASSERT_NEAR(gx, want.x, tol) << what << " particle " << q << " at (" << run.p.x[q] << ", " << run.p.y[q]
+                                     << ", " << run.p.z[q] << ")";
+        ASSERT_NEAR(gy, want.y, tol) << what << " particle " << q;
+        ASSERT_NEAR(gz, want.z, tol) << what << " particle " << q;
+        ++checked;
+    }
+    EXPECT_EQ(checked, pt::count_kind(run.p, cmd::kBoundary)) << what;
+}
+
+// The normals of the particles of column (i, j) of a d0 = 1 lattice from
+// (0, 0), from the top.
+std::vector<pt::Vec3> column_normals(const pt::Run& run, std::size_t i, std::size_t j) {
+    std::vector<std::pair<double, pt::Vec3>> v;
+    for (std::size_t q = 0; q < run.p.size(); ++q)
+        if (run.p.kind[q] == cmd::kBoundary && std::abs(run.p.x[q] - (i + 0.5)) < 1e-9 &&
+            std::abs(run.p.y[q] - (j + 0.5)) < 1e-9)
+            v.push_back({run.p.z[q], {run.p.normal_x[q], run.p.normal_y[q], run.p.normal_z[q]}});
+    std::sort(v.begin(), v.end(), [](auto& a, auto& b) { return a.first > b.first; });
+    std::vector<pt::Vec3> out;
+    for (auto& [z, n] : v) out.push_back(n);
+    return out;
+}
+
+void expect_vec(const pt::Vec3& got, double x, double y, double z, const std::string& where) {
+    EXPECT_NEAR(got.x, x, 1e-6) << where;
+    EXPECT_NEAR(got.y, y, 1e-6) << where;
+    EXPECT_NEAR(got.z, z, 1e-6) << where;
+}
+
+}  // namespace
+
+// Random grids with buildings (strips of one column included): every normal
+// equals the brute-force nearest point of the fluid side over the whole
+// solid, the model's edge columns' ground continuing outwards.
+TEST(ParticlesWriterNormals, RandomGridsMatchBruteForce) {
+    std::mt19937 rng(16);
+    std::uniform_real_distribution<float> ground(0.0f, 4.0f), height(0.0f, 9.0f), coin(0.0f, 1.0f);
+    const double spacings[] = {0.5, 1.0, 2.0};
+    for (int trial = 0; trial < 9; ++trial) {
+        const std::size_t nx = 1 + rng() % 15, ny = 1 + rng() % 13;
+        const double d0 = spacings[trial % 3];
+        const int n0 = 1 + trial % 3;
+        cmd::GridLayer z("elevation", pt::spec(nx, ny, d0, -20.0, 35.0));
+        cmd::GridLayer h("building_height", z.spec, 0.0f);
+        for (auto& v : z.values) v = ground(rng);
+        // Some heights on whole d0 (exact ties between faces), some not.
+        for (auto& v : h.values) v = coin(rng) < 0.3f ? (coin(rng) < 0.5f ? std::round(height(rng)) : height(rng)) : 0.0f;
+        auto run = pt::run_writer(pt::city(z, h),
+                                  {{"d0", std::to_string(d0)}, {"n0", std::to_string(n0)},
+                                   {"fluid-box", "-20,35,-10,45,12"}},
+                                  "normals_random.h5");
+        // Beyond the edge the edge columns' ground continues (not their buildings).
+        auto beyond = [&](std::size_t i, std::size_t j) { return static_cast<double>(z.at(i, j)); };
+        expect_normals_match_brute_force(run, z, h, beyond, "trial " + std::to_string(trial));
+    }
+}
+
+// Hand cases at d0 = 1, n0 = 2.
+TEST(ParticlesWriterNormals, FlatGroundPointsUp) {
+    cmd::GridLayer z("elevation", pt::spec(6, 5, 1.0), 3.0f), h("building_height", z.spec, 0.0f);
+    auto run = pt::run_writer(pt::city(z, h), {{"d0", "1"}, {"n0", "3"}}, "normals_flat.h5");
+    for (std::size_t j = 0; j < 5; ++j)
+        for (std::size_t i = 0; i < 6; ++i) {
+            const auto n = column_normals(run, i, j);
+            ASSERT_EQ(n.size(), 3u);
+            // Layer a: (0, 0, (a + 1/2) d0), also at the model's edge (not sideways).
+            for (int a = 0; a < 3; ++a) expect_vec(n[a], 0, 0, a + 0.5, "flat layer " + std::to_string(a));
+        }
+}
+
+// A box building 4 m high (columns [3, 9) x [2, 8)) on ground 0: the roof
+// points up, a wall horizontally to its nearer face, a wall particle below the
+// ground surface to the edge at the wall's foot; the street beside points up.
+TEST(ParticlesWriterNormals, BoxBuilding) {
+    BoxCity c(12, 10, 1.0, 0.0f, 3, 9, 2, 8, 4.0f);
+    auto run = pt::run_writer(pt::city(c.z, c.h, &c.id), {{"d0", "1"}, {"n0", "2"}}, "normals_box.h5");
+    // West wall column i = 3, j = 5: particles 3.5 .. -1.5 (roof 4, ground's lowest layer -1.5).
+    const auto w = column_normals(run, 3, 5);
+    ASSERT_EQ(w.size(), 6u);
+    expect_vec(w[0], 0, 0, 0.5, "roof particle of the wall (tie with the face: up)");
+    expect_vec(w[1], -0.5, 0, 0, "wall at 2.5");
+    expect_vec(w[2], -0.5, 0, 0, "wall at 1.5");
+    expect_vec(w[3], -0.5, 0, 0, "wall at 0.5");
+    expect_vec(w[4], -0.5, 0, 0.5, "below the ground surface: to the edge at the wall's foot");
+    expect_vec(w[5], -0.5, 0, 1.5, "deepest");
+    // Second wall column i = 4: one more column from the west face.
+    const auto w2 = column_normals(run, 4, 5);
+    ASSERT_EQ(w2.size(), 6u);
+    expect_vec(w2[0], 0, 0, 0.5, "roof");
+    expect_vec(w2[1], 0, 0, 1.5, "the roof and the west face both 1.5 away: up");
+    expect_vec(w2[2], -1.5, 0, 0, "the west face 1.5 away");
+    // Roof interior: the n0 roof layers point up.
+    const auto in = column_normals(run, 5, 5);
+    ASSERT_EQ(in.size(), 2u);
+    expect_vec(in[0], 0, 0, 0.5, "roof interior");
+    expect_vec(in[1], 0, 0, 1.5, "roof interior, second layer");
+    // The street beside the wall: up.
+    const auto st = column_normals(run, 2, 5);
+    ASSERT_EQ(st.size(), 2u);
+    expect_vec(st[0], 0, 0, 0.5, "street");
+    expect_vec(st[1], 0, 0, 1.5, "street, second layer");
+    // The building's south-west corner column (3, 2): the west and south
+    // faces are equally near (the smaller x component wins); below the ground
+    // the two edges at the walls' feet (again west).
+    const auto cw = column_normals(run, 3, 2);
+    ASSERT_EQ(cw.size(), 6u);
+    expect_vec(cw[1], -0.5, 0, 0, "corner column at 2.5");
+    expect_vec(cw[4], -0.5, 0, 0.5, "corner column below the ground");
+    // The east wall points east.
+    const auto e = column_normals(run, 8, 5);
+    ASSERT_EQ(e.size(), 6u);
+    expect_vec(e[2], 0.5, 0, 0, "east wall");
+}
+
+// A corner of the fluid side: column (0, 0) with its two side neighbours
+// high and the diagonal one low: deep in it the nearest fluid point is the
+// corner point of the low column's box.
+TEST(ParticlesWriterNormals, CornerPoint) {
+    cmd::GridLayer z("elevation", pt::spec(4, 4, 1.0), 0.0f), h("building_height", z.spec, 0.0f);
+    // Everything 5 m high except column (2, 2) and beyond it.
+    for (std::size_t j = 0; j < 4; ++j)
+        for (std::size_t i = 0; i < 4; ++i) h.at(i, j) = (i >= 2 && j >= 2) ? 0.0f : 5.0f;
+    auto run = pt::run_writer(pt::city(z, h), {{"d0", "1"}, {"n0", "2"}}, "normals_corner.h5");
+    // Column (1, 1): its neighbours (2, 1) and (1, 2) are 5 m, (2, 2) 0 m.
+    const auto n = column_normals(run, 1, 1);
+    // A = floor(5 + 1/2) + 1 = 6: particles 4.5 .. -1.5.
+    ASSERT_EQ(n.size(), 7u);
+    expect_vec(n[0], 0, 0, 0.5, "top");
+    expect_vec(n[1], 0.5, 0.5, 0, "to the vertical edge of the low column");
+    expect_vec(n[5], 0.5, 0.5, 0.5, "below the ground: to the corner point");
+    expect_vec(n[6], 0.5, 0.5, 1.5, "deepest: to the corner point");
+}
+
+// A step in the ground, 1 d0 down to the east: the upper column's top
+// particle points up (tie with the face: up), the next to the step's foot
+// edge, the lower column up.
+TEST(ParticlesWriterNormals, GroundStep) {
+    cmd::GridLayer z("elevation", pt::spec(6, 3, 1.0)), h("building_height", z.spec, 0.0f);
+    for (std::size_t j = 0; j < 3; ++j)
+        for (std::size_t i = 0; i < 6; ++i) z.at(i, j) = i < 3 ? 1.0f : 0.0f;
+    auto run = pt::run_writer(pt::city(z, h), {{"d0", "1"}, {"n0", "2"}}, "normals_step.h5");
+    const auto up = column_normals(run, 2, 1);
+    ASSERT_EQ(up.size(), 3u);  // A = floor(1 + 1/2) + 1 = 2
+    expect_vec(up[0], 0, 0, 0.5, "upper top");
+    expect_vec(up[1], 0.5, 0, 0.5, "upper, at the lower ground's top layer: the step's foot");
+    expect_vec(up[2], 0.5, 0, 1.5, "upper, deepest");
+    const auto low = column_normals(run, 3, 1);
+    ASSERT_EQ(low.size(), 2u);
+    expect_vec(low[0], 0, 0, 0.5, "lower top");
+    expect_vec(low[1], 0, 0, 1.5, "lower second");
+    // Every ghost node (position + 2 normal) lies on the fluid side, above the
+    // column it is over.
+    for (std::size_t q = 0; q < run.p.size(); ++q) {
+        if (run.p.kind[q] != cmd::kBoundary) continue;
+        const double gx = run.p.x[q] + 2 * run.p.normal_x[q], gz = run.p.z[q] + 2 * run.p.normal_z[q];
+        const double ground = gx < 3 ? 1.0 : 0.0;
+        EXPECT_GE(gz, ground - 1e-6) << "ghost of particle at x " << run.p.x[q] << " z " << run.p.z[q];
+    }
+}
+
+// ------------------------------------------------------------------ the water asked and made
+
+// A laboratory column: 0.55 m of water at d0 = 0.02 m is 27.5 layers. The
+// default rounds the depth down to 27 layers (0.54 m: the top particle at
+// 0.54, d0/2 below the water surface, the lowest at 0.02, 3 d0/2 above the
+// floor); clearance 0 rounds to the nearest, 28 (0.56 m). The report gives the
+// depth and volume asked and made.
+TEST(ParticlesWriterWater, DepthAndVolumeMadeAgainstAsked) {
+    const double d0 = 0.02;
+    cmd::GridLayer z("elevation", pt::spec(100, 50, d0), 0.0f), h("building_height", z.spec, 0.0f);
+    for (const char* clearance : {"0.5", "0"}) {
+        const bool down = std::string(clearance) == "0.5";
+        auto run = pt::run_writer(pt::city(z, h), {{"d0", "0.02"}, {"fluid-box", "0,0,1.22,1,0.55"},
+                                                  {"fluid-clearance", clearance}},
+                                  "tank_column.h5");
+        const std::size_t layers = down ? 27 : 28;
+        auto fl = pt::by_column(run.p, cmd::kFluid, z.spec);
+        ASSERT_EQ(fl.misplaced, 0u);
+        ASSERT_EQ(fl.at(0, 0).size(), layers);
+        EXPECT_NEAR(fl.at(0, 0).front(), 0.54, 1e-9) << "top particle d0/2 below the water surface";
+        EXPECT_NEAR(fl.at(0, 0).back(), down ? 0.02 : 0.0, 1e-9);
+        const auto& r = run.report["particles"]["fluid_regions"][0];
+        EXPECT_EQ(r["columns"].get<std::size_t>(), 61u * 50u);
+        EXPECT_EQ(r["open_columns"].get<std::size_t>(), 61u * 50u);
+        EXPECT_NEAR(r["open_area"].get<double>(), 1.22, 1e-9);
+        EXPECT_NEAR(r["surface"]["min"].get<double>(), 0.55, 1e-9);
+        EXPECT_NEAR(r["depth_asked"]["max"].get<double>(), 0.55, 1e-9);
+        EXPECT_NEAR(r["depth_made"]["min"].get<double>(), layers * d0, 1e-9);
+        EXPECT_NEAR(r["depth_made"]["max"].get<double>(), layers * d0, 1e-9);
+        EXPECT_EQ(r["layers"]["max"].get<std::size_t>(), layers);
+        EXPECT_NEAR(r["volume_asked"].get<double>(), 0.55 * 1.22 * 1.0, 1e-9);
+        EXPECT_NEAR(r["volume_made"].get<double>(), 61 * 50 * layers * d0 * d0 * d0, 1e-9);
+        EXPECT_NEAR(r["volume_difference_percent"].get<double>(), 100.0 * (layers * d0 - 0.55) / 0.55, 1e-6);
+        EXPECT_NEAR(r["largest_depth_difference"].get<double>(), layers * d0 - 0.55, 1e-9);
+        // The printed line a user checks.
+        bool said = false;
+        for (const auto& l : run.report["summary"]) {
+            const std::string line = l.get<std::string>();
+            if (line.rfind("particles: fluid 1 ", 0) != 0) continue;
+            said = true;
+            const std::string want = std::string("depth asked 0.550 m, made ") + (down ? "0.540" : "0.560") +
+                                     " m (" + std::to_string(layers) + " layers); volume asked 0.6710 m3, made " +
+                                     (down ? "0.6588" : "0.6832") + " m3 (" + (down ? "-1.82" : "+1.82") +
+                                     " %); largest depth difference " + (down ? "-0.010" : "+0.010") + " m";
+            EXPECT_NE(line.find(want), std::string::npos) << line;
+            EXPECT_NE(line.find("water surface 0.550 m over 3,050 columns (1.220 m2)"), std::string::npos) << line;
+        }
+        EXPECT_TRUE(said);
+    }
+}
+
+// One water surface over a slope and a building: the depth asked varies by
+// column; each open column (water surface above the ground or roof) gets
+// floor(S - Z) layers at d0 = 1 (the lowest at least d0/2 above the surface);
+// volumes and the largest difference summed independently here.
+TEST(ParticlesWriterWater, SlopeUnderOneSurface) {
+    cmd::GridLayer z("elevation", pt::spec(20, 6, 1.0)), h("building_height", z.spec, 0.0f);
+    for (std::size_t j = 0; j < 6; ++j)
+        for (std::size_t i = 0; i < 20; ++i) z.at(i, j) = 0.37f * static_cast<float>(i);
+    // A building 1.5 m high on columns 2..3 (roofs 2.24, 2.61), one 9 m high on column 5 (dry).
+    for (std::size_t j = 0; j < 6; ++j) h.at(2, j) = h.at(3, j) = 1.5f, h.at(5, j) = 9.0f;
+    const double S = 4.3;
+    auto run = pt::run_writer(pt::city(z, h), {{"d0", "1"}, {"fluid-box", "0,0,20,6,4.3"}}, "slope_water.h5");
+    auto fl = pt::by_column(run.p, cmd::kFluid, z.spec);
+    double asked = 0, largest = 0;
+    std::size_t open = 0, made = 0;
+    for (std::size_t j = 0; j < 6; ++j)
+        for (std::size_t i = 0; i < 20; ++i) {
+            const double Z = static_cast<double>(z.at(i, j)) + static_cast<double>(h.at(i, j)), depth = S - Z;
+            const std::size_t n = depth > 0 ? static_cast<std::size_t>(std::floor(depth + 1e-9)) : 0;
+            ASSERT_EQ(fl.at(i, j).size(), n) << i << "," << j;
+            if (n) {
+                EXPECT_NEAR(fl.at(i, j).front(), S - 0.5, 1e-9);
+                EXPECT_GE(fl.at(i, j).back() - Z, 0.5 - 1e-9);
+                EXPECT_LT(fl.at(i, j).back() - Z, 1.5);
+            }
+            if (depth <= 0) continue;
+            ++open;
+            made += n;
+            asked += depth;
+            if (std::abs(n - depth) > std::abs(largest)) largest = n - depth;
+        }
+    const auto& r = run.report["particles"]["fluid_regions"][0];
+    EXPECT_EQ(r["open_columns"].get<std::size_t>(), open);
+    EXPECT_EQ(r["columns"].get<std::size_t>(), 120u);
+    EXPECT_EQ(r["particles"].get<std::size_t>(), made);
+    EXPECT_NEAR(r["volume_asked"].get<double>(), asked, 1e-6);
+    EXPECT_NEAR(r["volume_made"].get<double>(), static_cast<double>(made), 1e-9);
+    EXPECT_NEAR(r["largest_depth_difference"].get<double>(), largest, 1e-6);
+    EXPECT_NEAR(r["depth_asked"]["max"].get<double>(), S, 1e-9);
+    EXPECT_EQ(r["layers"]["min"].get<std::size_t>(), 0u);  // the shallow columns up the slope
+    EXPECT_EQ(r["layers"]["max"].get<std::size_t>(), 4u);
+}
+
+// ------------------------------------------------------------------ elevation_source
+
+// A hand-made elevation_source grid (issue 18 item 7): 10 x 10 columns, code 2
+// (extrapolated) on x < 2, y < 8; code 3 (water level, depth unknown) on
+// y >= 8; code 4 (bathymetry) on x >= 8, y < 8; the rest 1. Water over
+// x < 5. One warning line with the counts and shares (walls outside the
+// extent not counted); code 0 inside the extent is an error, outside it not.
+TEST(ParticlesWriterSource, WarnsOnInventedGroundAndRefusesNoData) {
+    cmd::GridLayer z("elevation", pt::spec(10, 10, 1.0), 0.0f), h("building_height", z.spec, 0.0f);
+    cmd::GridLayer src("elevation_source", z.spec, 1.0f);
+    for (std::size_t j = 0; j < 10; ++j)
+        for (std::size_t i = 0; i < 10; ++i)
+            src.at(i, j) = j >= 8 ? 3.0f : (i < 2 ? 2.0f : (i >= 8 ? 4.0f : 1.0f));
+    auto data = pt::city(z, h);
+    data.grids["elevation_source"] = src;
+    auto run = pt::run_writer(data, {{"d0", "1"}, {"fluid-box", "0,0,5,10,3"}, {"walls", "x- y-"}}, "source.h5");
+    const auto& es = run.report["particles"]["elevation_source"];
+    EXPECT_EQ(es["columns"].get<std::size_t>(), 100u);
+    EXPECT_EQ(es["extrapolated"]["columns"].get<std::size_t>(), 16u);
+    EXPECT_NEAR(es["extrapolated"]["share_percent"].get<double>(), 16.0, 1e-9);
+    EXPECT_EQ(es["extrapolated"]["fluid_columns"].get<std::size_t>(), 16u);
+    EXPECT_EQ(es["water_level_only"]["columns"].get<std::size_t>(), 20u);
+    EXPECT_EQ(es["water_level_only"]["fluid_columns"].get<std::size_t>(), 10u);
+    EXPECT_EQ(es["bathymetry"]["columns"].get<std::size_t>(), 16u);
+    EXPECT_EQ(es["data"]["columns"].get<std::size_t>(), 48u);
+    const std::string want =
+        "particles: warning: of the model's 100 columns, 16 (16.0 %) on elevation extrapolated beyond the data "
+        "(elevation_source 2, 16 with fluid) and 20 (20.0 %) on sea or water whose level is known but not its depth "
+        "(elevation_source 3, 10 with fluid): their boundary particles stand on an invented ground; check the model "
+        "there, or give an extent without them or bathymetry";
+    ASSERT_EQ(run.report["particles"]["warnings"].size(), 1u);
+    EXPECT_EQ(run.report["particles"]["warnings"][0].get<std::string>(), want);
+    bool said = false;
+    for (const auto& l : run.report["summary"]) said |= l.get<std::string>() == want;
+    EXPECT_TRUE(said);
+    // Only data and bathymetry: no warning.
+    auto clean = data;
+    for (auto& v : clean.grids["elevation_source"].values) v = v == 4.0f ? 4.0f : 1.0f;
+    auto quiet = pt::run_writer(clean, {{"d0", "1"}}, "source_clean.h5");
+    EXPECT_TRUE(quiet.report["particles"]["warnings"].empty());
+    // Code 0 inside the extent: an error naming the layer, the count and the first column; outside it: fine.
+    auto hole = data;
+    hole.grids["elevation_source"].at(6, 2) = 0.0f;
+    const std::string msg = pt::write_error(hole, {{"d0", "1"}}, pt::scratch("source_hole.h5"));
+    EXPECT_NE(msg.find("grid layer 'elevation_source' says there is no elevation data (code 0) at 1 particle columns "
+                       "inside the model extent, first at (6.5, 2.5)"),
+              std::string::npos) << msg;
+    EXPECT_FALSE(std::filesystem::exists(pt::scratch("source_hole.h5")));
+    auto ok = pt::run_writer(hole, {{"d0", "1"}, {"extent", "0,3,10,10"}}, "source_cropped.h5");
+    EXPECT_EQ(ok.report["particles"]["elevation_source"]["columns"].get<std::size_t>(), 70u);
+    // Not a code.
+    auto bad = data;
+    bad.grids["elevation_source"].at(1, 1) = 7.0f;
+    EXPECT_NE(pt::write_error(bad, {{"d0", "1"}}, pt::scratch("source_bad.h5")).find("a code other than 0 .. 4"),
+              std::string::npos);
 }
