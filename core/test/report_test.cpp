@@ -41,8 +41,8 @@ TEST(Progress, PlainLinesWithTimeLeftWhenNotATerminal) {
 }
 
 TEST(Progress, ABarOnATerminalRedrawnInPlace) {
-    const std::string bar25 = "\rparticles [" + std::string(7, '#') + std::string(23, ' ') + "]  25%  9 s left    ";
-    const std::string bar50 = "\rparticles [" + std::string(15, '#') + std::string(15, ' ') + "]  50%  6 s left    ";
+    const std::string bar25 = "\rparticles [" + std::string(7, '#') + std::string(23, ' ') + "]  25%  9 s left\033[K";
+    const std::string bar50 = "\rparticles [" + std::string(15, '#') + std::string(15, ' ') + "]  50%  6 s left\033[K";
     // (at 3.1 s no redraw: at most one per 0.2 s)
     EXPECT_EQ(drawn("particles", 4, true, {{3, 1}, {3.1, 2}, {6, 2}}, 12),
               bar25 + bar50 + "\rparticles: done in 12 s" + std::string(40, ' ') + "\n");

@@ -20,7 +20,7 @@ endif()
 add_library(cmd_sph_engine STATIC ${_sph_engine_sources})
 target_compile_definitions(cmd_sph_engine PRIVATE CMDHUB_SPH_X86_KERNELS=$<BOOL:${CMDHUB_SPH_X86_KERNELS}>)
 target_include_directories(cmd_sph_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(cmd_sph_engine PUBLIC cmdhub_core cmdhub::parallel_io MPI::MPI_C)
+target_link_libraries(cmd_sph_engine PUBLIC cmdhub_core cmdhub::parallel_io MPI::MPI_C Eigen3::Eigen)
 # The C API only (Open MPI's mpi.h would otherwise pull in its deprecated C++ bindings).
 target_compile_definitions(cmd_sph_engine PUBLIC OMPI_SKIP_MPICXX=1 MPICH_SKIP_MPICXX=1)
 target_compile_options(cmd_sph_engine PRIVATE -Wall -Wextra)
