@@ -106,14 +106,27 @@ TEST(SphWallBoundary, DISABLED_Basin) {
         {"sph.dimensions", two_d ? "2" : "3"}};
     if (!s.walls_y) {
         const double c = s.bcc ? cmd::sph::bcc_cube_side(d0) : d0;
-        kv.push_back({"domain.periodic", "y"});
-        kv.push_back({"domain.min", std::to_string(-3 * c) + " 0 " + std::to_string(-3 * c)});
-        kv.push_back({"domain.max", std::to_string((nx + 3) * c) + " " + std::to_string(nx * c) + " " + std::to_string((fz + 4) * c)});
+        kv.push_back({"domain.periodic", std::getenv("SPH_BASIN_XY") ? "x y" : "y"});
+        const bool xy = std::getenv("SPH_BASIN_XY") != nullptr;
+        kv.push_back({"domain.min", std::to_string(xy ? 0.0 : -3 * c) + " 0 " + std::to_string(-3 * c)});
+        kv.push_back({"domain.max", std::to_string(xy ? nx * c : (nx + 3) * c) + " " + std::to_string(nx * c) + " " + std::to_string((fz + 4) * c)});
     }
     for (auto& e : env_keys("SPH_KV")) kv.push_back(e);
     auto cfg = sphtest::make_config(kv);
     cmd::sph::StartState st;
     st.particles = cmd::sph::tank_model(s);
+    if (std::getenv("SPH_BASIN_XY")) {  // floor only: drop the x walls
+        const double c = s.bcc ? cmd::sph::bcc_cube_side(d0) : d0;
+        cmd::ParticleData q;
+        const auto& m = st.particles;
+        for (std::size_t i = 0; i < m.size(); ++i)
+            if (m.x[i] >= 0 && m.x[i] < nx * c) {
+                q.append(m, i);
+                if (q.normal_x.size() < q.size()) q.normal_x.push_back(0), q.normal_y.push_back(0), q.normal_z.push_back(m.normal_z[i]);
+                else q.normal_x.back() = 0;
+            }
+        st.particles = std::move(q);
+    }
     st.d0 = d0;
     cmd::sph::Simulation sim(cfg, std::move(st));
     if (std::getenv("SPH_BASIN_WALLS")) {
@@ -132,11 +145,12 @@ TEST(SphWallBoundary, DISABLED_Basin) {
         const auto& c = sim.wall_boundary().counts();
         std::printf("corrected %zu shepard %zu dry %zu\n", c.corrected, c.shepard, c.dry);
     }
-    double next = 1;
+    const double every = std::getenv("SPH_BASIN_DT") ? std::atof(std::getenv("SPH_BASIN_DT")) : 1.0;
+    double next = every;
     while (sim.time() < t_end - 0.5 * sim.dt()) {
         sim.step();
         if (sim.time() < next - 0.5 * sim.dt()) continue;
-        next += 1;
+        next += every;
         const auto& P = sim.state();
         double rms = 0, perr = 0, vm = -1;
         int nf = 0, np = 0;
@@ -148,6 +162,18 @@ TEST(SphWallBoundary, DISABLED_Basin) {
             if (v2 > vm) vm = v2, w = i;
             const double depth = H - P.z[i];
             if (depth > 2.5 * d0) perr = std::max(perr, std::abs(P.p[i] / (1000 * g * depth) - 1)), ++np;
+        }
+        if (const char* at = std::getenv("SPH_BASIN_NEAR")) {
+            double cx, cy, cz;
+            std::sscanf(at, "%lf %lf %lf", &cx, &cy, &cz);
+            sim.refresh_neighbours();
+            const auto& Q = sim.state();
+            for (std::size_t i = 0; i < Q.n_local; ++i) {
+                const double dx = Q.x[i] - cx, dy = Q.y[i] - cy, dz = Q.z[i] - cz;
+                if (dx * dx + dy * dy + dz * dz < 1.6 * 1.6 * d0 * d0)
+                    std::printf("   %s (%.3f %.3f %.3f) p %8.1f n (%.2f %.2f %.2f) v (%.3f %.3f %.3f)\n", Q.kind[i] ? "B" : "F",
+                                Q.x[i], Q.y[i], Q.z[i], Q.p[i], Q.bnx[i], Q.bny[i], Q.bnz[i], Q.vx[i], Q.vy[i], Q.vz[i]);
+            }
         }
         if (std::getenv("SPH_BASIN_CONTACT")) {
             sim.refresh_neighbours();

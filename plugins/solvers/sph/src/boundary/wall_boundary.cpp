@@ -26,8 +26,9 @@ const char* wall_treatment_name(WallTreatment t) {
 }
 
 WallBoundary::WallBoundary(WallTreatment t, bool no_suction, int dim, const TaitEquationOfState& eos,
-                           const std::array<double, 3>& gravity, double d0, bool gradient)
-    : t_(t), no_suction_(no_suction), gradient_(gradient), dim_(dim), d0_(d0), eos_(eos), g_(gravity) {}
+                           const std::array<double, 3>& gravity, double d0, bool gradient, double submerged)
+    : t_(t), no_suction_(no_suction), gradient_(gradient), dim_(dim), d0_(d0), submerged_(submerged), eos_(eos),
+      g_(gravity) {}
 
 void WallBoundary::assign(ParticleSet& p, const CellList& cells, const CubicSplineKernel& kernel) const {
     counts_ = {};
@@ -55,10 +56,11 @@ struct Moments {
 void WallBoundary::assign_modified(ParticleSet& p, const CellList& cells, const CubicSplineKernel& kernel) const {
     const double s2 = kernel.support() * kernel.support();
     const double rho0 = eos_.rho0;
+    assigned_.assign(p.n_local, 0);
     auto run = [&](auto dim_tag) {
         constexpr int N = decltype(dim_tag)::value;
         for (std::size_t i = 0; i < p.n_local; ++i) {
-            if (!assigns(p, i)) continue;
+            if (p.kind[i] == kFluid || !has_normal(p, i)) continue;
             const double nx = p.bnx[i], ny = p.bny[i], nz = p.bnz[i];
             const double gx = p.x[i] + 2 * nx, gy = p.y[i] + 2 * ny, gz = p.z[i] + 2 * nz;
             Moments<N> M;
@@ -83,6 +85,8 @@ void WallBoundary::assign_modified(ParticleSet& p, const CellList& cells, const 
                                                         g_[2] * (p.z[i] - p.z[j])));
                 ++M.n;
             });
+            if (M.A(0, 0) < submerged_) continue;  // stays dynamic this evaluation
+            assigned_[i] = 1;
             double rho = rho0;
             if (M.n == 0) {
                 ++counts_.dry;

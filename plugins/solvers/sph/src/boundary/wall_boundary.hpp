@@ -23,7 +23,9 @@
 // pushes water but cannot pull it (it holds no water up as it drains).
 #include <array>
 #include <cstddef>
+#include <cstdint>
 #include <string>
+#include <vector>
 
 #include "neighbours/cell_list.hpp"
 #include "scheme/cubic_spline_kernel.hpp"
@@ -45,14 +47,22 @@ public:
     // fluid's density gradient (English et al. 2022); otherwise
     // hydrostatically along the normal.
     WallBoundary(WallTreatment t, bool no_suction, int dim, const TaitEquationOfState& eos,
-                 const std::array<double, 3>& gravity, double d0, bool gradient);
+                 const std::array<double, 3>& gravity, double d0, bool gradient, double submerged = 0);
 
     WallTreatment treatment() const { return t_; }
     // Whether boundary particle i's density is assigned here (not integrated):
     // every boundary particle with adami, those with a normal with mdbc.
+    // With mdbc a particle whose ghost node is not submerged (the fluid's
+    // kernel sum there below `submerged`) stays a dynamic boundary particle
+    // for that evaluation: at a contact line or under a thin sheet the
+    // fluid's pressure cannot be interpolated at the ghost node.
     bool assigns(const ParticleSet& p, std::size_t i) const {
         if (t_ == WallTreatment::Dynamic || p.kind[i] == 0) return false;
-        return t_ == WallTreatment::Adami || p.bnx[i] != 0.0f || p.bny[i] != 0.0f || p.bnz[i] != 0.0f;
+        if (t_ == WallTreatment::Adami) return true;
+        return i < assigned_.size() ? assigned_[i] != 0 : has_normal(p, i);
+    }
+    static bool has_normal(const ParticleSet& p, std::size_t i) {
+        return p.bnx[i] != 0.0f || p.bny[i] != 0.0f || p.bnz[i] != 0.0f;
     }
     // Sets density and pressure of the local boundary particles it assigns,
     // from the fluid particles (local and ghosts) that `cells` holds within
@@ -73,7 +83,8 @@ private:
     WallTreatment t_ = WallTreatment::Dynamic;
     bool no_suction_ = false, gradient_ = false;
     int dim_ = 3;
-    double d0_ = 1;
+    double d0_ = 1, submerged_ = 0;
+    mutable std::vector<std::uint8_t> assigned_;  // mdbc: per local particle, this evaluation
     TaitEquationOfState eos_;
     std::array<double, 3> g_{0, 0, 0};
     mutable Counts counts_;

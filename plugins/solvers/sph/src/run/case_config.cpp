@@ -39,6 +39,7 @@ void CaseConfig::declare(OptionSet& s) {
     s.add("sph.boundary", "how boundary particles get their pressure: dynamic (Crespo et al. 2007, the paper's: their own continuity equation), mdbc (English et al. 2022: from the fluid at a ghost node mirrored through the wall along the particle file's normals; particles without a normal stay dynamic), adami (Adami et al. 2012: the fluid neighbours' pressure plus the hydrostatic difference)", boundary, "dynamic");
     s.add("sph.boundary_no_suction", "boundary particles' density at least rho0: walls push water but never pull it", boundary_no_suction, false);
     s.add("sph.boundary_gradient", "with mdbc: carry the ghost node's density to the boundary particle along the fluid's density gradient (English et al. 2022) instead of hydrostatically along the normal", boundary_gradient, false);
+    s.add("sph.boundary_submerged", "with mdbc: a boundary particle whose ghost node's fluid kernel sum is below this stays a dynamic boundary particle for that step (contact lines, thin sheets); 0: always mdbc", boundary_submerged, 0.0);
     s.add("sph.dimensions", "3; or 2 for a model in the x-z plane (all y equal, 2D kernel)", dimensions, 3);
     s.add("forces.gravity", "gravity, m/s^2 (x y z)", gravity, {0, 0, -9.81});
     s.add("forces.body_force", "body force per unit mass, m/s^2 (x y z)", body_force, {0, 0, 0});

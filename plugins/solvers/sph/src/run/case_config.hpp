@@ -41,6 +41,7 @@ struct CaseConfig {
     int dimensions = 3;
     std::string boundary = "dynamic";  // boundary/wall_boundary.hpp
     bool boundary_no_suction = false, boundary_gradient = false;
+    double boundary_submerged = 0;
     // [forces]
     std::vector<double> gravity, body_force;
     // [domain]

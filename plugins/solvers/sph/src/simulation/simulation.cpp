@@ -87,7 +87,7 @@ Simulation::Simulation(const CaseConfig& cfg, StartState start, Communicator com
     // The boundary treatment; mdbc samples the fluid at ghost nodes up to
     // twice the longest normal beyond a boundary particle.
     wall_ = WallBoundary(parse_wall_treatment(cfg_.boundary, "sph.boundary"), cfg_.boundary_no_suction, dim, eos_, g_,
-                         d0_, cfg_.boundary_gradient);
+                         d0_, cfg_.boundary_gradient, cfg_.boundary_submerged);
     if (wall_.treatment() == WallTreatment::Modified) {
         double n2 = 0;
         std::uint64_t boundary = 0, with_normal = 0;
