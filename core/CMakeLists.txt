@@ -11,7 +11,7 @@ target_include_directories(cmdhub_core PUBLIC
 target_include_directories(cmdhub_core PUBLIC ${HDF5_INCLUDE_DIRS})
 target_link_libraries(cmdhub_core PUBLIC Boost::boost Boost::filesystem ${HDF5_C_LIBRARIES}
                       nlohmann_json::nlohmann_json Eigen3::Eigen MPI::MPI_C ${CMAKE_DL_LIBS} Threads::Threads
-                      PRIVATE PkgConfig::PROJ)
+                      PRIVATE PkgConfig::PROJ PkgConfig::LIBXML2)
 target_compile_definitions(cmdhub_core PUBLIC ${HDF5_C_DEFINITIONS}
                            PRIVATE CMDHUB_VERSION="${PROJECT_VERSION}")
 target_compile_options(cmdhub_core PRIVATE -Wall -Wextra)

@@ -61,6 +61,41 @@ void read_type_height_table(const std::filesystem::path& file, BuildingHeightOpt
     parse_type_height_table(ss.str(), file.string(), o);
 }
 
+BuildingHeightOptions building_height_options(double floor_height, const std::string& type_heights,
+                                              const std::string& sheds, const std::string& what) {
+    BuildingHeightOptions b;
+    if (!(floor_height > 0) || !std::isfinite(floor_height))
+        throw OptionError(what + ": option floor-height: must be > 0 m");
+    b.floor_height = floor_height;
+    // Default type heights in floors (2, 3, 1 storeys: 6, 9, 3 m at 3 m, the core's table).
+    b.type_height = {{"ordinary", 2 * floor_height},
+                     {"solid", 3 * floor_height},
+                     {"shed_ordinary", floor_height},
+                     {"shed_solid", floor_height}};
+    b.unknown_type_height = 2 * floor_height;
+    if (!type_heights.empty()) {
+        std::error_code ec;
+        try {
+            if (std::filesystem::is_regular_file(type_heights, ec)) {
+                read_type_height_table(type_heights, b);
+            } else if (type_heights.find('=') != std::string::npos) {
+                std::string text = type_heights;
+                std::replace(text.begin(), text.end(), ',', '\n');
+                std::replace(text.begin(), text.end(), ';', '\n');
+                parse_type_height_table(text, "--" + what + ".type-heights", b);
+            } else {
+                throw OptionError("'" + type_heights + "' is neither a file nor 'type=height,...'");
+            }
+        } catch (const Error& e) {
+            throw OptionError(what + ": option type-heights: " + e.what());
+        }
+    }
+    if (sheds != "solid" && sheds != "skip")
+        throw OptionError(what + ": option sheds: '" + sheds + "' is not solid or skip");
+    b.sheds = shed_mode_from_string(sheds);
+    return b;
+}
+
 namespace {
 enum class Source { None, Height, Floors, Type };
 

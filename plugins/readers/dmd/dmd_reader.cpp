@@ -273,35 +273,7 @@ private:
                 throw cmd::OptionError("dmd: option extent: '" + extent_ + "' needs xmax > xmin and ymax > ymin");
             t.extent = cmd::terrain::Extent{v[0], v[1], v[2], v[3]};
         }
-        if (!(floor_height_ > 0) || !std::isfinite(floor_height_))
-            throw cmd::OptionError("dmd: option floor-height: must be > 0 m");
-        t.buildings.floor_height = floor_height_;
-        // Default type heights in floors (2, 3, 1 storeys: 6, 9, 3 m at 3 m, the core's table).
-        t.buildings.type_height = {{"ordinary", 2 * floor_height_},
-                                   {"solid", 3 * floor_height_},
-                                   {"shed_ordinary", floor_height_},
-                                   {"shed_solid", floor_height_}};
-        t.buildings.unknown_type_height = 2 * floor_height_;
-        if (!type_heights_.empty()) {
-            std::error_code ec;
-            try {
-                if (std::filesystem::is_regular_file(type_heights_, ec)) {
-                    cmd::terrain::read_type_height_table(type_heights_, t.buildings);
-                } else if (type_heights_.find('=') != std::string::npos) {
-                    std::string text = type_heights_;
-                    std::replace(text.begin(), text.end(), ',', '\n');
-                    std::replace(text.begin(), text.end(), ';', '\n');
-                    cmd::terrain::parse_type_height_table(text, "--dmd.type-heights", t.buildings);
-                } else {
-                    throw cmd::OptionError("'" + type_heights_ + "' is neither a file nor 'type=height,...'");
-                }
-            } catch (const cmd::Error& e) {
-                throw cmd::OptionError(std::string("dmd: option type-heights: ") + e.what());
-            }
-        }
-        if (sheds_ != "solid" && sheds_ != "skip")
-            throw cmd::OptionError("dmd: option sheds: '" + sheds_ + "' is not solid or skip");
-        t.buildings.sheds = cmd::terrain::shed_mode_from_string(sheds_);
+        t.buildings = cmd::terrain::building_height_options(floor_height_, type_heights_, sheds_, "dmd");
         for (const auto& p : truth_) {
             std::ifstream in(p);
             if (!in) throw cmd::OptionError("dmd: option truth: cannot open " + p);

@@ -32,6 +32,14 @@ struct BuildingHeightOptions {
 void read_type_height_table(const std::filesystem::path& file, BuildingHeightOptions& o);
 void parse_type_height_table(const std::string& text, const std::string& origin, BuildingHeightOptions& o);
 
+// The options a reader (or the merge) takes for this, from the text of its
+// own: `floor_height` m per floor; `type_heights` a file of "type = height"
+// lines or inline "ordinary=6,solid=12" (empty: the default table, in floors
+// of floor_height: ordinary 2, solid 3, sheds 1; unknown types 2); `sheds`
+// "solid" or "skip". A bad value is an OptionError "WHAT: option NAME: ...".
+BuildingHeightOptions building_height_options(double floor_height, const std::string& type_heights,
+                                              const std::string& sheds, const std::string& what);
+
 // Height of one building, m: attribute `height` (> 0) if present, else
 // `floors` x floor_height, else the type table. 0 means "not drawn"
 // (a skipped shed).
