@@ -69,7 +69,7 @@ std::string forced_encoding(std::string_view head, const std::function<bool()>& 
     return {};
 }
 
-constexpr int kOptions = XML_PARSE_NONET | XML_PARSE_HUGE | XML_PARSE_NOCDATA | XML_PARSE_COMPACT;
+constexpr int kOptions = XML_PARSE_NONET | XML_PARSE_HUGE | XML_PARSE_NOCDATA | XML_PARSE_COMPACT | XML_PARSE_BIG_LINES;
 
 }  // namespace
 
@@ -218,7 +218,16 @@ std::string_view XmlStream::text() const {
     return v ? std::string_view(reinterpret_cast<const char*>(v)) : std::string_view();
 }
 
-int XmlStream::line() const { return xmlTextReaderGetParserLineNumber(impl_->reader); }
+int XmlStream::line() const {
+    // The node's own line (the parser reads ahead); for a long text node
+    // libxml2 records where its last chunk began, so take the parser's then.
+    xmlNodePtr n = xmlTextReaderCurrentNode(impl_->reader);
+    if (n && impl_->kind != Kind::Text) {
+        const long l = xmlGetLineNo(n);
+        if (l > 0) return static_cast<int>(l);
+    }
+    return xmlTextReaderGetParserLineNumber(impl_->reader);
+}
 const std::string& XmlStream::encoding() const { return impl_->encoding; }
 const std::string& XmlStream::name() const { return impl_->name; }
 

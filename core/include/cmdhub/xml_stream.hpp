@@ -40,7 +40,7 @@ public:
     // Attribute by local name (any namespace, first match); "" when absent.
     std::string attribute(std::string_view local) const;
     std::string_view text() const;        // Text: the characters, UTF-8
-    int line() const;                     // line of the current node (1-based)
+    int line() const;                     // line of the current element (1-based); for text, about
     // The encoding the bytes were read in ("" = UTF-8 as declared or implied).
     const std::string& encoding() const;
     const std::string& name() const;
