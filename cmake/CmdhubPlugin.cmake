@@ -65,3 +65,20 @@ function(cmd_add_test)
     gtest_discover_tests(${T_NAME} PROPERTIES ${props} DISCOVERY_TIMEOUT 60)
   endif()
 endfunction()
+
+# cmd_test_depends(TEST TARGET ...): TEST is built after each TARGET that
+# exists once the whole tree is configured (a reader's test may run a writer,
+# configured later; a build with CMDHUB_PLUGINS may leave one out).
+function(cmd_test_depends test)
+  # EVAL: the arguments are substituted now, not when the deferred call runs.
+  list(JOIN ARGN " " targets)
+  cmake_language(EVAL CODE
+    "cmake_language(DEFER DIRECTORY \"${PROJECT_SOURCE_DIR}\" CALL _cmd_test_depends_now ${test} ${targets})")
+endfunction()
+function(_cmd_test_depends_now test)
+  foreach(t IN LISTS ARGN)
+    if(TARGET ${t})
+      add_dependencies(${test} ${t})
+    endif()
+  endforeach()
+endfunction()

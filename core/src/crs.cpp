@@ -75,6 +75,18 @@ bool crs_is_projected(int epsg) {
     return c.pj && is_projected_type(proj_get_type(c.pj));
 }
 
+int horizontal_crs(int epsg) {
+    Crs c(epsg);
+    if (!c.pj) return 0;
+    const PJ_TYPE t = proj_get_type(c.pj);
+    PJ* h = nullptr;
+    if (t == PJ_TYPE_COMPOUND_CRS) h = proj_crs_get_sub_crs(c.ctx, c.pj, 0);
+    if (!h) return epsg;
+    const int code = epsg_code_of(c.ctx, h);
+    proj_destroy(h);
+    return code;
+}
+
 int parse_projected_crs(const std::string& text_in, const std::string& what) {
     std::string text = text_in;
     while (!text.empty() && std::isspace(static_cast<unsigned char>(text.back()))) text.pop_back();

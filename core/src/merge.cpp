@@ -9,6 +9,7 @@
 #include <unordered_map>
 
 #include "cmdhub/error.hpp"
+#include "cmdhub/report.hpp"
 
 namespace cmd {
 
@@ -32,22 +33,6 @@ const char* name(int code) {
     }
 }
 }  // namespace elevation_source
-
-namespace {
-
-std::string thousands(std::size_t n) {
-    std::string s = std::to_string(n);
-    for (int i = static_cast<int>(s.size()) - 3; i > 0; i -= 3) s.insert(static_cast<std::size_t>(i), ",");
-    return s;
-}
-
-std::string fmt(const char* f, double v) {
-    char b[64];
-    std::snprintf(b, sizeof b, f, v);
-    return b;
-}
-
-}  // namespace
 
 GridLayer resample(const GridLayer& src, const GridSpec& dst, Resampling how) {
     GridLayer out(src.name, dst, src.nodata);
@@ -100,8 +85,8 @@ GridSpec aligned_grid_spec(double xmin, double ymin, double xmax, double ymax, d
     const double x0 = inside ? up(xmin) : down(xmin), y0 = inside ? up(ymin) : down(ymin);
     const double x1 = inside ? down(xmax) : up(xmax), y1 = inside ? down(ymax) : up(ymax);
     if (!(x1 > x0 && y1 > y0))
-        throw InputError("the extent " + fmt("%.3f", xmax - xmin) + " x " + fmt("%.3f", ymax - ymin) +
-                         " m holds no whole cell of " + fmt("%g", spacing) + " m");
+        throw InputError("the extent " + format_number("%.3f", xmax - xmin) + " x " + format_number("%.3f", ymax - ymin) +
+                         " m holds no whole cell of " + format_number("%g", spacing) + " m");
     GridSpec g;
     g.x0 = x0;
     g.y0 = y0;
@@ -156,7 +141,7 @@ std::vector<std::string> harmonize_attribute_types(ShapeLayer& layer) {
             auto it = f.attributes.find(k);
             if (it == f.attributes.end()) continue;
             if (auto* i = std::get_if<std::int64_t>(&it->second)) it->second = std::to_string(*i);
-            else if (auto* d = std::get_if<double>(&it->second)) it->second = fmt("%.17g", *d);
+            else if (auto* d = std::get_if<double>(&it->second)) it->second = format_number("%.17g", *d);
         }
     }
     return changed;
@@ -362,10 +347,10 @@ MergeResult merge_sources(std::vector<Source> sources, const MergeOptions& o) {
                      {"x0", spec->x0}, {"y0", spec->y0}};
         res.lines.insert(res.lines.begin(), "merge: " + std::to_string(sources.size()) + " sources; grid " +
                                                 std::to_string(spec->nx) + " x " + std::to_string(spec->ny) + " at " +
-                                                fmt("%g", spec->dx) + " m from " + spec_from + "; EPSG:" +
+                                                format_number("%g", spec->dx) + " m from " + spec_from + "; EPSG:" +
                                                 std::to_string(crs));
         const std::size_t n = spec->size();
-        const auto pct = [&](std::size_t c) { return fmt("%.2f", 100.0 * double(c) / double(n)); };
+        const auto pct = [&](std::size_t c) { return format_number("%.2f", 100.0 * double(c) / double(n)); };
         if (cells_of[es::NoData])
             res.lines.push_back("merge: warning: " + thousands(cells_of[es::NoData]) + " of " + thousands(n) + " cells (" +
                                 pct(cells_of[es::NoData]) + " %) have no elevation: no source covers them");

@@ -61,4 +61,23 @@ void Progress::finish() {
 
 Progress::~Progress() { finish(); }
 
+std::string thousands(std::size_t n) {
+    // Digits from the right, a comma every three (appended, then reversed:
+    // no insert into the middle, which GCC 12 warns about falsely, bug 105651).
+    std::string r;
+    int k = 0;
+    do {
+        if (k++ == 3) r.push_back(','), k = 1;
+        r.push_back(char('0' + n % 10));
+        n /= 10;
+    } while (n);
+    return std::string(r.rbegin(), r.rend());
+}
+
+std::string format_number(const char* format, double v) {
+    char b[64];
+    std::snprintf(b, sizeof b, format, v);
+    return b;
+}
+
 }  // namespace cmd

@@ -61,6 +61,18 @@ TEST(Crs, TransformInGisAxisOrder) {
     EXPECT_NEAR(oy, 0.0, 1e-6);
 }
 
+TEST(Crs, HorizontalPartOfCompoundAndThreeDimensionalCrs) {
+    EXPECT_EQ(horizontal_crs(6697), 6668);  // PLATEAU's JGD2011 + JGD2011 (vertical) height
+    EXPECT_EQ(horizontal_crs(6668), 6668);
+    EXPECT_EQ(horizontal_crs(6677), 6677);
+    EXPECT_EQ(horizontal_crs(4979), 4979);  // WGS 84 3D: as it is
+    CrsTransform t(4979, 32654);              // ... and it transforms 2D points
+    double x = 141.0, y = 35.0;
+    EXPECT_TRUE(t.forward(x, y));
+    EXPECT_NEAR(x, 500000.0, 1e-6);
+    EXPECT_EQ(horizontal_crs(999999), 0);
+}
+
 TEST(Crs, NearestZoneHint) {
     EXPECT_EQ(nearest_plane_rectangular_zone(139.6917, 35.6895), 6677);  // Tokyo: IX
     EXPECT_EQ(nearest_plane_rectangular_zone(138.5, 35.25), 6676);       // Shizuoka: VIII

@@ -22,6 +22,11 @@ std::string crs_urn(int epsg);
 // plane-rectangular zone EPSG:6669-6687".
 int parse_projected_crs(const std::string& text, const std::string& what);
 bool crs_is_projected(int epsg);
+// The horizontal CRS of `epsg`: the horizontal part of a compound CRS
+// (EPSG:6697, JGD2011 + JGD2011 height, -> 6668), else itself (a 3D
+// geographic CRS too: CrsTransform takes it with 2D points). 0 when PROJ does
+// not know the code.
+int horizontal_crs(int epsg);
 
 // The JGD2011 plane-rectangular zone (EPSG 6669-6687) whose origin is
 // nearest to a point, for hints in messages (the legal zone follows

@@ -32,6 +32,11 @@ private:
     std::chrono::steady_clock::time_point t0_;
 };
 
+// For summary lines: 12345678 -> "12,345,678"; one number through a printf
+// format, format_number("%.3f", x).
+std::string thousands(std::size_t n);
+std::string format_number(const char* format, double v);
+
 // Peak resident memory of this process, bytes (from /proc/self/status VmHWM).
 std::size_t peak_memory_bytes();
 

@@ -11,7 +11,7 @@ cmd_add_plugin(KIND reader NAME fgd SOURCES fgd_reader.cpp LIBRARIES cmd_fgd_imp
 
 if(CMDHUB_BUILD_TESTS)
   cmd_add_test(NAME fgd_test SOURCES test/fgd_test.cpp LIBRARIES cmd_fgd_impl LABELS fgd TIMEOUT 180)
-  add_dependencies(fgd_test cmd_reader_fgd cmdconvert cmd_writer_cmd cmd_writer_raster)
+  cmd_test_depends(fgd_test cmd_reader_fgd cmdconvert cmd_writer_cmd)
   # libFuzzer target, built with clang by fuzz/run.sh (bounded run, label fuzz).
   find_program(CMDHUB_CLANGXX NAMES clang++-14 clang++)
   if(CMDHUB_CLANGXX)

@@ -10,6 +10,7 @@
 
 #include "cmdhub/crs.hpp"
 #include "cmdhub/error.hpp"
+#include "cmdhub/report.hpp"
 
 namespace cmd::fgd {
 
@@ -39,17 +40,6 @@ double nominal_spacing(const std::string& type) {
 }
 
 namespace {
-
-std::string fmt(const char* f, double v) {
-    char b[64];
-    std::snprintf(b, sizeof b, f, v);
-    return b;
-}
-std::string thousands(std::size_t n) {
-    std::string s = std::to_string(n);
-    for (int i = static_cast<int>(s.size()) - 3; i > 0; i -= 3) s.insert(static_cast<std::size_t>(i), ",");
-    return s;
-}
 
 // Tiles of one resolution whose points lie on one lattice, mosaicked into
 // one raster in latitude/longitude (row 0 the northern one).
@@ -201,8 +191,8 @@ Result to_dataset(const std::vector<File>& files, const Options& o) {
             try {
                 spec = aligned_grid_spec(xmin, ymin, xmax, ymax, spacing, true);
             } catch (const InputError&) {
-                throw OptionError("fgd: option grid-spacing: " + fmt("%g", spacing) + " m is larger than the DEM (" +
-                                  fmt("%.0f", xmax - xmin) + " x " + fmt("%.0f", ymax - ymin) + " m)");
+                throw OptionError("fgd: option grid-spacing: " + format_number("%g", spacing) + " m is larger than the DEM (" +
+                                  format_number("%.0f", xmax - xmin) + " x " + format_number("%.0f", ymax - ymin) + " m)");
             }
         }
         if (spec.size() > 400'000'000) throw OptionError("fgd: the grid would have " + thousands(spec.size()) + " cells; give a larger grid-spacing or an extent");
@@ -267,7 +257,7 @@ Result to_dataset(const std::vector<File>& files, const Options& o) {
         res.lines.push_back("fgd: " + std::to_string(tiles.size()) + " DEM tile(s) (" + tiles.front().t->type +
                             (tiles.size() == 1 ? ", mesh " + tiles.front().t->mesh : std::string()) + "): " + types);
         res.lines.push_back("fgd: elevation grid " + std::to_string(spec.nx) + " x " + std::to_string(spec.ny) + " at " +
-                            fmt("%g", spacing) + " m (" + J["grid"]["resampling"].get<std::string>() + ") in " +
+                            format_number("%g", spacing) + " m (" + J["grid"]["resampling"].get<std::string>() + ") in " +
                             crs_name(o.crs_epsg) + ": " + thousands(by_code[es::Data]) + " cells from data, " +
                             thousands(by_code[es::WaterLevel]) + " water level, " + thousands(by_code[es::Bathymetry]) +
                             " bed, " + thousands(by_code[es::NoData]) + " no data");
