@@ -313,7 +313,7 @@ MergeResult merge_sources(std::vector<Source> sources, const MergeOptions& o) {
             const GridLayer e = resample(it->second, *spec, Resampling::Bilinear);
             const GridLayer c = resample(elevation_codes(s.data), *spec, Resampling::Nearest);
             std::size_t taken = 0, above_level = 0;
-            std::vector<std::size_t> over(5, 0);
+            std::vector<std::size_t> over(5, 0), as(5, 0);
             for (std::size_t k = 0; k < spec->size(); ++k) {
                 const int cc = c.is_nodata(c.values[k]) ? es::NoData : int(c.values[k]);
                 if (es::rank(cc) == 0 || e.is_nodata(e.values[k])) continue;
@@ -321,6 +321,7 @@ MergeResult merge_sources(std::vector<Source> sources, const MergeOptions& o) {
                 if (es::rank(cc) <= es::rank(cur)) continue;
                 if (cc == es::Bathymetry && cur == es::WaterLevel && e.values[k] > elev.values[k]) ++above_level;
                 ++over[std::size_t(std::clamp(cur, 0, 4))];
+                ++as[std::size_t(cc)];
                 ++taken;
                 elev.values[k] = e.values[k];
                 code.values[k] = float(cc);
@@ -328,14 +329,20 @@ MergeResult merge_sources(std::vector<Source> sources, const MergeOptions& o) {
             js["elevation"] = true;
             js["cells_taken"] = taken;
             for (int k = 0; k < 5; ++k) js["over"][es::name(k)] = over[std::size_t(k)];
+            for (int k = 1; k < 5; ++k) js["as"][es::name(k)] = as[std::size_t(k)];
             js["bathymetry_above_water_level"] = above_level;
             J["sources"].push_back(js);
+            // "merge: gdal (b.tif): 395 cells (bathymetry 395) where there was no data 395"
             std::string line = "merge: " + s.label + ": " + thousands(taken) + " cells";
-            if (over[es::Data] + over[es::Bathymetry] + over[es::WaterLevel] + over[es::Extrapolated] > 0) {
-                line += " (over " + thousands(over[es::NoData]) + " without data, " +
-                        thousands(over[es::WaterLevel]) + " water level only, " + thousands(over[es::Extrapolated]) +
-                        " extrapolated, " + thousands(over[es::Bathymetry]) + " bathymetry of an earlier source)";
-            }
+            std::string by, before;
+            for (int k = 1; k < 5; ++k)
+                if (as[std::size_t(k)]) by += (by.empty() ? "" : ", ") + std::string(es::name(k)) + " " + thousands(as[std::size_t(k)]);
+            for (int k = 0; k < 5; ++k)
+                if (over[std::size_t(k)])
+                    before += (before.empty() ? "" : ", ") + std::string(k == 0 ? "no data" : es::name(k)) + " " +
+                              thousands(over[std::size_t(k)]);
+            if (!by.empty()) line += " (" + by + ")";
+            if (si > 0 && !before.empty()) line += " where there was " + before;
             res.lines.push_back(line);
             if (above_level > 0)
                 res.lines.push_back("merge: warning: " + s.label + ": " + thousands(above_level) +
@@ -505,6 +512,36 @@ MergeResult merge_sources(std::vector<Source> sources, const MergeOptions& o) {
                             std::to_string(bg["height_from_type"].get<std::size_t>()) + ")");
     }
     return res;
+}
+
+void MergeSettings::declare_options(OptionSet& o) {
+    o.add("grid-spacing", "cell size of the model grid, m; 0: the first source's elevation grid as it is (else "
+                          "cells of this size over the union of the sources' elevation grids)",
+          grid_spacing_, 0.0);
+    o.add("extent", "model grid extent xmin,ymin,xmax,ymax (m, x east, y north); default: the first source's grid",
+          extent_, "");
+    o.add("floor-height", "m per floor for the building grid (buildings with floors but no height; the default type "
+                          "heights are floors of it: ordinary 2, solid 3, sheds 1)",
+          floor_height_, 3.0);
+    o.add("type-heights", "building height by type where a building has neither height nor floors: a file of "
+                          "'type = height' lines or inline 'ordinary=6,solid=12'",
+          type_heights_, "");
+    o.add("sheds", "wall-less buildings (shed_ordinary, shed_solid): solid (drawn) or skip", sheds_, "solid");
+}
+
+MergeOptions MergeSettings::options() const {
+    MergeOptions m;
+    if (!(grid_spacing_ >= 0) || !std::isfinite(grid_spacing_))
+        throw OptionError("merge: option grid-spacing: must be > 0 m (or 0 for the first source's grid)");
+    m.grid_spacing = grid_spacing_;
+    if (!extent_.empty()) {
+        const auto v = parse_real_list(extent_, "merge: option extent");
+        if (v.size() != 4 || !(v[2] > v[0] && v[3] > v[1]))
+            throw OptionError("merge: option extent: '" + extent_ + "' is not xmin,ymin,xmax,ymax with xmax > xmin, ymax > ymin");
+        m.extent = v;
+    }
+    m.buildings = terrain::building_height_options(floor_height_, type_heights_, sheds_, "merge");
+    return m;
 }
 
 }  // namespace cmd

@@ -53,6 +53,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cmdhub/dataset.hpp"
+#include "cmdhub/options.hpp"
 #include "cmdhub/terrain/building_grid.hpp"
 
 namespace cmd {
@@ -124,5 +125,18 @@ struct MergeResult {
 
 // Throws InputError for sources in different CRSs or without one.
 MergeResult merge_sources(std::vector<Source> sources, const MergeOptions& o);
+
+// The merge's options as the tools take them (`--merge.<name> VALUE` on
+// cmdconvert's command line): grid-spacing, extent, floor-height,
+// type-heights, sheds (the building grid's, as the dmd and fgd readers').
+class MergeSettings {
+public:
+    void declare_options(OptionSet& o);
+    MergeOptions options() const;  // throws OptionError "merge: option NAME: ..."
+
+private:
+    double grid_spacing_ = 0, floor_height_ = 3;
+    std::string extent_, type_heights_, sheds_;
+};
 
 }  // namespace cmd
