@@ -188,7 +188,7 @@ ReadResult read(const std::vector<std::filesystem::path>& inputs, const ReadOpti
             // gdalwarp: target CRS, cells of `spacing` on multiples of it (-tap), nodata -9999.
             const std::string sp = format_number("%.10g", spacing);
             std::vector<std::string> args = {"-of", "MEM", "-t_srs", dst_wkt, "-tr", sp, sp, "-tap", "-r", o.resampling,
-                                             "-dstnodata", "-9999", "-ot", "Float32"};
+                                             "-dstnodata", "-9999", "-ot", "Float32", "-et", format_number("%.10g", o.warp_error)};
             if (o.nodata) args.insert(args.end(), {"-srcnodata", format_number("%.17g", *o.nodata)});
             std::vector<char*> argv;
             for (auto& a : args) argv.push_back(a.data());

@@ -22,6 +22,7 @@ struct ReadOptions {
     std::optional<double> nodata;  // overrides the band's
     double grid_spacing = 0;    // m; 0: the raster's own (rounded when reprojected)
     std::string resampling = "bilinear";  // a gdalwarp -r method
+    double warp_error = 0.01;             // gdalwarp -et: pixels of position error its approximation may make
     std::vector<std::string> layers;      // vector layers to read; empty: all (OSM: multipolygons)
     std::string where;                    // OGR attribute filter
     std::string height_attribute, floors_attribute;  // empty: found by name

@@ -34,6 +34,9 @@ public:
               grid_spacing_, 0.0);
         o.add("resampling", "gdalwarp -r method when the raster is reprojected: bilinear, nearest, cubic, average, ...",
               resampling_, "bilinear");
+        o.add("warp-error", "largest position error, in source pixels, of GDAL's approximated reprojection (gdalwarp "
+                            "-et; GDAL's own default 0.125); 0: every pixel transformed exactly",
+              warp_error_, 0.01);
         o.add("layer", "vector layers to read, comma-separated; default: all (OpenStreetMap: multipolygons)", layer_, "");
         o.add("where", "OGR SQL attribute filter on the vector layers, e.g. \"building IS NOT NULL\" (OpenStreetMap's "
                        "default)",
@@ -68,6 +71,8 @@ private:
             throw cmd::OptionError("gdal: option grid-spacing: must be > 0 m (or 0 for the raster's own)");
         o.grid_spacing = grid_spacing_;
         o.resampling = resampling_;
+        if (!(warp_error_ >= 0) || !std::isfinite(warp_error_)) throw cmd::OptionError("gdal: option warp-error: must be >= 0 pixels");
+        o.warp_error = warp_error_;
         std::stringstream ls(layer_);
         for (std::string l; std::getline(ls, l, ',');)
             if (!l.empty()) o.layers.push_back(l);
@@ -94,7 +99,7 @@ private:
         std::ostringstream optline;
         optline << "crs=EPSG:" << ds.meta.crs_epsg << "; source-crs=" << source_crs_ << "; band=" << band_
                 << "; bathymetry=" << (bathymetry_ ? "true" : "false") << "; positive-down=" << (positive_down_ ? "true" : "false")
-                << "; nodata=" << nodata_ << "; grid-spacing=" << grid_spacing_ << "; resampling=" << resampling_
+                << "; nodata=" << nodata_ << "; grid-spacing=" << grid_spacing_ << "; resampling=" << resampling_ << "; warp-error=" << warp_error_
                 << "; layer=" << layer_ << "; where=" << where_ << "; height-attribute=" << height_attribute_
                 << "; floors-attribute=" << floors_attribute_ << "; storey-height=" << storey_height_ << "; polygons=" << polygons_;
         for (const auto& p : inputs) ds.meta.provenance.push_back({p.string(), std::string("gdal ") + kVersion, optline.str()});
@@ -108,7 +113,7 @@ private:
     std::string crs_, source_crs_, nodata_, resampling_, layer_, where_, height_attribute_, floors_attribute_, polygons_;
     int band_ = 1;
     bool bathymetry_ = false, positive_down_ = false;
-    double grid_spacing_ = 0, storey_height_ = 3;
+    double grid_spacing_ = 0, storey_height_ = 3, warp_error_ = 0.01;
 };
 
 }  // namespace
