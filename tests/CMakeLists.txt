@@ -22,3 +22,10 @@ add_test(NAME sdk_out_of_tree_plugin
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sdk/run-sdk-test.sh ${CMAKE_BINARY_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/sdk/xyz_reader)
 set_tests_properties(sdk_out_of_tree_plugin PROPERTIES TIMEOUT 300)
 add_subdirectory(physical)
+
+# Several sources, one model (issue 18): fgd + gdal + plateau through cmdconvert.
+if(TARGET cmd_reader_fgd AND TARGET cmd_reader_gdal AND TARGET cmd_reader_plateau)
+  cmd_add_test(NAME geodata_tests SOURCES geodata_test.cpp LABELS geodata TIMEOUT 240)
+  add_dependencies(geodata_tests cmdconvert cmd_reader_fgd cmd_reader_gdal cmd_reader_plateau cmd_reader_cmd
+                   cmd_writer_cmd cmd_writer_particles cmd_writer_gdal)
+endif()
