@@ -88,8 +88,8 @@ GridSpec aligned_grid_spec(double xmin, double ymin, double xmax, double ymax, d
         throw InputError("the extent " + format_number("%.3f", xmax - xmin) + " x " + format_number("%.3f", ymax - ymin) +
                          " m holds no whole cell of " + format_number("%g", spacing) + " m");
     GridSpec g;
-    g.x0 = x0;
-    g.y0 = y0;
+    g.x0 = x0 + 0.0;  // no -0
+    g.y0 = y0 + 0.0;
     g.dx = g.dy = spacing;
     g.nx = static_cast<std::size_t>(std::llround((x1 - x0) / spacing));
     g.ny = static_cast<std::size_t>(std::llround((y1 - y0) / spacing));

@@ -161,23 +161,33 @@ Result to_dataset(const std::vector<File>& files, const Options& o) {
     }
 
     if (!mosaics.empty()) {
-        // The target grid: whole cells inside the tiles' projected bounding box.
+        // The target grid: the projected outline of the tiles' latitude/longitude
+        // box, sampled along its edges; `inside` the rectangle within it (the
+        // edges' innermost points), `box` the rectangle around it.
+        double lat0 = INFINITY, lat1 = -INFINITY, lon0 = INFINITY, lon1 = -INFINITY;
+        for (const auto& r : tiles)
+            lat0 = std::min(lat0, r.t->lat0), lat1 = std::max(lat1, r.t->lat1), lon0 = std::min(lon0, r.t->lon0),
+            lon1 = std::max(lon1, r.t->lon1);
+        const int k = 64;
+        std::vector<double> xs, ys;  // west, east, south, north edges, k + 1 points each
+        for (const double lon : {lon0, lon1})
+            for (int s = 0; s <= k; ++s) xs.push_back(lon), ys.push_back(lat0 + (lat1 - lat0) * s / k);
+        for (const double lat : {lat0, lat1})
+            for (int s = 0; s <= k; ++s) xs.push_back(lon0 + (lon1 - lon0) * s / k), ys.push_back(lat);
+        tr.to_target(tiles.front().epsg).forward(xs, ys);
         double xmin = INFINITY, ymin = INFINITY, xmax = -INFINITY, ymax = -INFINITY;
-        for (const auto& r : tiles) {
-            std::vector<double> xs, ys;
-            const int k = 16;
-            for (int s = 0; s <= k; ++s) {
-                const double f = double(s) / k;
-                const double lon = r.t->lon0 + f * (r.t->lon1 - r.t->lon0), lat = r.t->lat0 + f * (r.t->lat1 - r.t->lat0);
-                xs.insert(xs.end(), {lon, lon, r.t->lon0, r.t->lon1});
-                ys.insert(ys.end(), {r.t->lat0, r.t->lat1, lat, lat});
-            }
-            tr.to_target(r.epsg).forward(xs, ys);
-            for (std::size_t q = 0; q < xs.size(); ++q) {
-                if (std::isnan(xs[q])) throw InputError(r.f->path + ": DEM " + r.t->mesh + " cannot be projected to EPSG:" + std::to_string(o.crs_epsg));
-                xmin = std::min(xmin, xs[q]), xmax = std::max(xmax, xs[q]);
-                ymin = std::min(ymin, ys[q]), ymax = std::max(ymax, ys[q]);
-            }
+        double in_x0 = -INFINITY, in_x1 = INFINITY, in_y0 = -INFINITY, in_y1 = INFINITY;
+        for (std::size_t q = 0; q < xs.size(); ++q) {
+            if (std::isnan(xs[q]))
+                throw InputError(tiles.front().f->path + ": DEM " + tiles.front().t->mesh + " cannot be projected to EPSG:" +
+                                 std::to_string(o.crs_epsg));
+            xmin = std::min(xmin, xs[q]), xmax = std::max(xmax, xs[q]);
+            ymin = std::min(ymin, ys[q]), ymax = std::max(ymax, ys[q]);
+            const std::size_t edge = q / std::size_t(k + 1);
+            if (edge == 0) in_x0 = std::max(in_x0, xs[q]);
+            if (edge == 1) in_x1 = std::min(in_x1, xs[q]);
+            if (edge == 2) in_y0 = std::max(in_y0, ys[q]);
+            if (edge == 3) in_y1 = std::min(in_y1, ys[q]);
         }
         double spacing = o.grid_spacing;
         if (!(spacing > 0)) spacing = nominal_spacing(tiles.front().t->type);
@@ -189,7 +199,8 @@ Result to_dataset(const std::vector<File>& files, const Options& o) {
             spec = aligned_grid_spec(e[0], e[1], e[2], e[3], spacing, false);
         } else {
             try {
-                spec = aligned_grid_spec(xmin, ymin, xmax, ymax, spacing, true);
+                spec = o.extent_box ? aligned_grid_spec(xmin, ymin, xmax, ymax, spacing, false)
+                                    : aligned_grid_spec(in_x0, in_y0, in_x1, in_y1, spacing, true);
             } catch (const InputError&) {
                 throw OptionError("fgd: option grid-spacing: " + format_number("%g", spacing) + " m is larger than the DEM (" +
                                   format_number("%.0f", xmax - xmin) + " x " + format_number("%.0f", ymax - ymin) + " m)");
@@ -250,7 +261,8 @@ Result to_dataset(const std::vector<File>& files, const Options& o) {
         J["grid"] = {{"nx", spec.nx}, {"ny", spec.ny}, {"spacing", spacing}, {"x0", spec.x0}, {"y0", spec.y0},
                      {"resampling", o.resampling == Resampling::Bilinear ? "bilinear" : "nearest"},
                      {"cells", cells}, {"mosaics", mosaics.size()}, {"duplicate_points", duplicate_points},
-                     {"projected_extent", {xmin, ymin, xmax, ymax}}};
+                     {"projected_box", {xmin, ymin, xmax, ymax}}, {"projected_inside", {in_x0, in_y0, in_x1, in_y1}},
+                     {"extent", o.extent ? "option" : o.extent_box ? "box" : "inside"}};
         std::string types;
         for (int k = 0; k < kPointTypes; ++k)
             if (type_total[k]) types += std::string(types.empty() ? "" : ", ") + point_type_name(PointType(k)) + " " + thousands(type_total[k]);

@@ -20,7 +20,10 @@ struct Options {
     int crs_epsg = 0;             // projected target CRS (required)
     double grid_spacing = 0;      // m; 0: the DEM's nominal spacing (1, 5 or 10 m, from its type)
     Resampling resampling = Resampling::Bilinear;
-    std::optional<std::vector<double>> extent;  // xmin, ymin, xmax, ymax; default: the whole cells inside the tiles
+    // The grid: `inside` the whole cells inside the tiles (their latitude/longitude
+    // box's projected outline), or the whole `box` around it; or an extent.
+    bool extent_box = false;
+    std::optional<std::vector<double>> extent;  // xmin, ymin, xmax, ymax
     double sea_level = 0;         // m, the still-water level of 海水面 points without an elevation
     terrain::BuildingHeightOptions buildings;
 };

@@ -25,9 +25,10 @@ public:
         o.add("resampling", "from the DEM's latitude/longitude points to the grid's cell centres: bilinear (between "
                             "the four points around, those with data) or nearest (the point whose cell holds the centre)",
               resampling_, "bilinear");
-        o.add("extent", "grid extent xmin,ymin,xmax,ymax (m, x east, y north, in the target CRS); default: the whole "
-                        "cells inside the tiles' projected bounding box",
-              extent_, "");
+        o.add("extent", "the grid: inside (the whole cells inside the tiles' outline, so that every cell has data "
+                        "where the tiles do), box (the whole cells around it; those outside the tiles have no data), "
+                        "or xmin,ymin,xmax,ymax (m, x east, y north, in the target CRS)",
+              extent_, "inside");
         o.add("sea-level", "elevation given to 海水面 (sea) points that have none (-9999), m: the still-water level",
               sea_level_, 0.0);
         o.add("floor-height", "m per floor for the building grid (the default type heights are floors of it: "
@@ -57,7 +58,9 @@ private:
         if (!(grid_spacing_ >= 0) || !std::isfinite(grid_spacing_))
             throw cmd::OptionError("fgd: option grid-spacing: must be > 0 m (or 0 for the DEM's own)");
         o.grid_spacing = grid_spacing_;
-        if (!extent_.empty()) {
+        if (extent_ == "box") {
+            o.extent_box = true;
+        } else if (extent_ != "inside") {
             const auto v = cmd::parse_real_list(extent_, "fgd: option extent");
             if (v.size() != 4 || !(v[2] > v[0] && v[3] > v[1]))
                 throw cmd::OptionError("fgd: option extent: '" + extent_ + "' is not xmin,ymin,xmax,ymax with xmax > xmin, ymax > ymin");

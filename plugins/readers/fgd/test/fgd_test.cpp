@@ -228,29 +228,46 @@ GridCheck grid_of(const std::vector<fs::path>& files, const std::string& resampl
 TEST(FgdGrid, CornersWhereTheEnvelopeSays) {
     cmd::TempDir t;
     const RawDem raw = raw_dem(slurp(data_dir() / kDem));
-    // The envelope's corners and edge midpoints in zone VIII, by gdaltransform.
-    std::vector<std::pair<double, double>> pts;
-    for (double f : {0.0, 0.5, 1.0}) {
-        pts.emplace_back(raw.lon0 + f * (raw.lon1 - raw.lon0), raw.lat0);
-        pts.emplace_back(raw.lon0 + f * (raw.lon1 - raw.lon0), raw.lat1);
-        pts.emplace_back(raw.lon0, raw.lat0 + f * (raw.lat1 - raw.lat0));
-        pts.emplace_back(raw.lon1, raw.lat0 + f * (raw.lat1 - raw.lat0));
+    // The envelope's edges, 101 points each, in zone VIII (whose meridian is the tile's west
+    // edge) and zone IX (1.3 degrees east: the tile turns by 0.77 degrees), by gdaltransform.
+    for (const auto& [crs, epsg] : {std::pair<std::string, int>{"EPSG:6676", 6676}, {"EPSG:6677", 6677}}) {
+        std::vector<std::pair<double, double>> pts;
+        for (int s = 0; s <= 100; ++s) pts.emplace_back(raw.lon0, raw.lat0 + (raw.lat1 - raw.lat0) * s / 100);  // west
+        for (int s = 0; s <= 100; ++s) pts.emplace_back(raw.lon1, raw.lat0 + (raw.lat1 - raw.lat0) * s / 100);  // east
+        for (int s = 0; s <= 100; ++s) pts.emplace_back(raw.lon0 + (raw.lon1 - raw.lon0) * s / 100, raw.lat0);  // south
+        for (int s = 0; s <= 100; ++s) pts.emplace_back(raw.lon0 + (raw.lon1 - raw.lon0) * s / 100, raw.lat1);  // north
+        const auto xy = gdal_transform(pts, "EPSG:6668", crs, t.path());
+        double in[4] = {-1e18, 1e18, -1e18, 1e18}, box[4] = {1e18, -1e18, 1e18, -1e18};  // x0 x1 y0 y1
+        for (std::size_t q = 0; q < xy.size(); ++q) {
+            const auto [x, y] = xy[q];
+            box[0] = std::min(box[0], x), box[1] = std::max(box[1], x), box[2] = std::min(box[2], y), box[3] = std::max(box[3], y);
+            if (q / 101 == 0) in[0] = std::max(in[0], x);
+            if (q / 101 == 1) in[1] = std::min(in[1], x);
+            if (q / 101 == 2) in[2] = std::max(in[2], y);
+            if (q / 101 == 3) in[3] = std::min(in[3], y);
+        }
+        if (epsg == 6676) {
+            EXPECT_NEAR(box[0], 0.0, 1e-6);  // the west edge is zone VIII's meridian, 138 30' E
+        }
+        // Default: whole 5 m cells, on multiples of 5 m, inside the tile; `box`: around it.
+        const auto s = read_fgd({data_dir() / kDem}, {{"crs", crs}}).grids.at("elevation").spec;
+        EXPECT_EQ(s.dx, 5.0);
+        EXPECT_EQ(s.x0, std::ceil(in[0] / 5) * 5) << crs;
+        EXPECT_EQ(s.x1(), std::floor(in[1] / 5) * 5) << crs;
+        EXPECT_EQ(s.y0, std::ceil(in[2] / 5) * 5) << crs;
+        EXPECT_EQ(s.y1(), std::floor(in[3] / 5) * 5) << crs;
+        const auto b = read_fgd({data_dir() / kDem}, {{"crs", crs}, {"extent", "box"}}).grids.at("elevation").spec;
+        EXPECT_EQ(b.x0, std::floor(box[0] / 5) * 5) << crs;
+        EXPECT_EQ(b.x1(), std::ceil(box[1] / 5) * 5) << crs;
+        EXPECT_EQ(b.y0, std::floor(box[2] / 5) * 5) << crs;
+        EXPECT_EQ(b.y1(), std::ceil(box[3] / 5) * 5) << crs;
+        if (epsg == 6676) {
+            EXPECT_EQ(s.nx, 227u);
+            EXPECT_EQ(s.ny, 184u);
+        } else {
+            EXPECT_LT(s.size(), b.size());  // turned: the box holds more, part of it outside the tile
+        }
     }
-    const auto xy = gdal_transform(pts, "EPSG:6668", "EPSG:6676", t.path());
-    double xmin = 1e18, ymin = 1e18, xmax = -1e18, ymax = -1e18;
-    for (const auto& [x, y] : xy) xmin = std::min(xmin, x), xmax = std::max(xmax, x), ymin = std::min(ymin, y), ymax = std::max(ymax, y);
-    EXPECT_NEAR(xmin, 0.0, 1e-6);  // the tile's west edge is zone VIII's meridian, 138 30' E
-    cmd::Dataset ds = read_fgd({data_dir() / kDem}, {{"crs", "EPSG:6676"}});
-    EXPECT_EQ(ds.meta.crs_epsg, 6676);
-    const auto& s = ds.grids.at("elevation").spec;
-    // Whole 5 m cells inside the projected envelope.
-    EXPECT_EQ(s.dx, 5.0);
-    EXPECT_EQ(s.x0, std::ceil(xmin / 5) * 5);
-    EXPECT_EQ(s.y0, std::ceil(ymin / 5) * 5);
-    EXPECT_EQ(s.x1(), std::floor(xmax / 5) * 5);
-    EXPECT_EQ(s.y1(), std::floor(ymax / 5) * 5);
-    EXPECT_EQ(s.nx, 227u);
-    EXPECT_EQ(s.ny, 184u);
 }
 
 TEST(FgdGrid, NearestEveryCellIsThePointWhoseCellHoldsItsCentre) {
