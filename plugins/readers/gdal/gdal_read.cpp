@@ -95,7 +95,7 @@ ReadResult read(const std::vector<std::filesystem::path>& inputs, const ReadOpti
     J["inputs"] = nlohmann::json::array();
     for (const auto& in : inputs) {
         CapturedErrors err;
-        Ds ds(GDALOpenEx(in.c_str(), GDAL_OF_RASTER | GDAL_OF_VECTOR | GDAL_OF_READONLY, nullptr, nullptr, nullptr));
+        Ds ds(GDALOpenEx(in.c_str(), GDAL_OF_RASTER | GDAL_OF_VECTOR | GDAL_OF_READONLY | GDAL_OF_VERBOSE_ERROR, nullptr, nullptr, nullptr));
         if (!ds)
             throw InputError(in.string() + ": GDAL cannot open it" + (err.last().empty() ? "" : ": " + err.last()));
         const std::string driver = GDALGetDriverShortName(GDALGetDatasetDriver(ds.get()));
