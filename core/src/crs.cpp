@@ -139,6 +139,13 @@ int nearest_plane_rectangular_zone(double lon, double lat) {
     return best;
 }
 
+std::string no_target_crs_message(const std::string& file, double lon, double lat, const std::string& reader) {
+    const int z = nearest_plane_rectangular_zone(lon, lat);
+    return file + " is in latitude/longitude; name the projected CRS to build the model in with --crs (or --" + reader +
+           ".crs), e.g. EPSG:" + std::to_string(z) + " (" + crs_name(z) +
+           ", the zone whose origin is nearest; the legal zone follows prefecture borders)";
+}
+
 struct CrsTransform::Impl {
     PJ_CONTEXT* ctx = nullptr;
     PJ* pj = nullptr;

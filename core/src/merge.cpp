@@ -57,18 +57,9 @@ GridLayer resample(const GridLayer& src, const GridSpec& dst, Resampling how) {
                 out.at(i, j) = src.at(std::size_t(ci), std::size_t(cj));
                 continue;
             }
-            const double u = fx - 0.5, v = fy - 0.5;
-            const long i0 = long(std::floor(u)), j0 = long(std::floor(v));
-            const double a = u - double(i0), b = v - double(j0);
-            double sw = 0, sv = 0;
-            for (int dj = 0; dj < 2; ++dj)
-                for (int di = 0; di < 2; ++di) {
-                    const double w = (di ? a : 1 - a) * (dj ? b : 1 - b);
-                    if (w <= 0 || !has(i0 + di, j0 + dj)) continue;
-                    sw += w;
-                    sv += w * double(src.at(std::size_t(i0 + di), std::size_t(j0 + dj)));
-                }
-            out.at(i, j) = sw > 0 ? float(sv / sw) : src.at(std::size_t(ci), std::size_t(cj));
+            const auto z = bilinear_renormalised(fx, fy, long(s.nx), long(s.ny), has,
+                                                 [&](long a, long b) { return src.at(std::size_t(a), std::size_t(b)); });
+            out.at(i, j) = z ? float(*z) : src.at(std::size_t(ci), std::size_t(cj));
         }
     }
     return out;

@@ -12,6 +12,11 @@
 #include <utility>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
+#include "cmdhub/plugin.hpp"
+#include "cmdhub/registry.hpp"
+
 namespace cmd::test {
 
 struct Run {
@@ -34,6 +39,24 @@ inline Run sh(const std::string& cmdline, const std::filesystem::path& dir) {
     std::filesystem::remove(o);
     std::filesystem::remove(e);
     return r;
+}
+
+// A reader through the registry with --<reader>.<option> values, as cmdconvert
+// runs it; its report JSON in *report when given.
+inline Dataset read_with(const std::string& reader, const std::vector<std::filesystem::path>& inputs,
+                         const std::vector<std::pair<std::string, std::string>>& options,
+                         nlohmann::json* report = nullptr) {
+    PluginRegistry reg(PluginRegistry::default_search_path({}));
+    auto r = reg.reader(reader);
+    OptionSet os(reader);
+    r->declare_options(os);
+    for (const auto& [k, v] : options) os.set(k, v);
+    Report rep;
+    rep.quiet = true;
+    Context ctx{rep};
+    Dataset ds = r->read(inputs, ctx);
+    if (report) *report = rep.json;
+    return ds;
 }
 
 inline bool one_line(const std::string& s) { return !s.empty() && s.find('\n') == s.size() - 1; }

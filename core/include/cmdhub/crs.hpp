@@ -32,6 +32,11 @@ int horizontal_crs(int epsg);
 // nearest to a point, for hints in messages (the legal zone follows
 // prefecture borders, so this is a suggestion, never applied silently).
 int nearest_plane_rectangular_zone(double lon_deg, double lat_deg);
+// The one line a reader of latitude/longitude data gives when no target CRS
+// was named: "FILE is in latitude/longitude; name the projected CRS ... with
+// --crs (or --READER.crs), e.g. EPSG:N (NAME, the zone whose origin is
+// nearest; ...)", the zone from the point (lon, lat) of the data.
+std::string no_target_crs_message(const std::string& file, double lon_deg, double lat_deg, const std::string& reader);
 
 // Points from one CRS to another with PROJ, in the traditional GIS axis
 // order whatever the CRS's definition says: (longitude, latitude) degrees for

@@ -46,6 +46,7 @@
 //   from the first source that has them; a later one of the same name (or a
 //   shape layer of the same name but another geometry) is kept as
 //   `<name>_<n>` (n: the source's number, from 1) and reported.
+#include <cmath>
 #include <optional>
 #include <string>
 #include <vector>
@@ -80,6 +81,29 @@ const char* name(int code);  // "no_data", "data", "extrapolated", "water_level"
 // exact copy.
 enum class Resampling { Nearest, Bilinear };
 GridLayer resample(const GridLayer& src, const GridSpec& dst, Resampling how);
+
+// Bilinear interpolation at (fx, fy) in cell units of an nx x ny lattice
+// whose cell (i, j) spans [i, i + 1) x [j, j + 1) and holds value(i, j) at
+// its centre: weights renormalised over the (up to) four cells around for
+// which has(i, j) (called only within the lattice); nullopt when none has.
+// The one rule resample() and the readers that grid samples share.
+template <class Has, class Value>
+std::optional<double> bilinear_renormalised(double fx, double fy, long nx, long ny, const Has& has, const Value& value) {
+    const double u = fx - 0.5, v = fy - 0.5;
+    const long i0 = static_cast<long>(std::floor(u)), j0 = static_cast<long>(std::floor(v));
+    const double a = u - static_cast<double>(i0), b = v - static_cast<double>(j0);
+    double sw = 0, sv = 0;
+    for (int dj = 0; dj < 2; ++dj)
+        for (int di = 0; di < 2; ++di) {
+            const long i = i0 + di, j = j0 + dj;
+            const double w = (di ? a : 1 - a) * (dj ? b : 1 - b);
+            if (w <= 0 || i < 0 || j < 0 || i >= nx || j >= ny || !has(i, j)) continue;
+            sw += w;
+            sv += w * static_cast<double>(value(i, j));
+        }
+    if (!(sw > 0)) return std::nullopt;
+    return sv / sw;
+}
 
 // Cells of `spacing` on multiples of it (so that grids of several sources at
 // one spacing line up cell for cell): `inside` the largest such grid within

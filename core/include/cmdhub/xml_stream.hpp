@@ -54,4 +54,21 @@ private:
     std::unique_ptr<Impl> impl_;
 };
 
+// Runs the whole document through `h`: h.start() at each start tag, h.end()
+// at each end tag (the stream is on the element), h.characters(text) for each
+// text. False when the document has no element.
+template <class Handler>
+bool stream_document(XmlStream& x, Handler& h) {
+    bool any = false;
+    while (x.next()) {
+        any = true;
+        switch (x.kind()) {
+            case XmlStream::Kind::Start: h.start(); break;
+            case XmlStream::Kind::End: h.end(); break;
+            case XmlStream::Kind::Text: h.characters(x.text()); break;
+        }
+    }
+    return any;
+}
+
 }  // namespace cmd

@@ -234,21 +234,11 @@ Result to_dataset(const std::vector<File>& files, const Options& o) {
                 if (c == es::NoData) continue;
                 float v = m.z[cy * m.mx + cx];
                 if (o.resampling == Resampling::Bilinear) {
-                    const double u = fx - 0.5, w = fy - 0.5;
-                    const long i0 = long(std::floor(u)), j0 = long(std::floor(w));
-                    const double a = u - double(i0), b = w - double(j0);
-                    double sw = 0, sv = 0;
-                    for (int dj = 0; dj < 2; ++dj)
-                        for (int di = 0; di < 2; ++di) {
-                            const long ii = i0 + di, jj = j0 + dj;
-                            const double wt = (di ? a : 1 - a) * (dj ? b : 1 - b);
-                            if (wt <= 0 || ii < 0 || jj < 0 || ii >= long(m.mx) || jj >= long(m.my)) continue;
-                            const std::size_t q = std::size_t(jj) * m.mx + std::size_t(ii);
-                            if (m.code[q] == es::NoData) continue;
-                            sw += wt;
-                            sv += wt * double(m.z[q]);
-                        }
-                    if (sw > 0) v = float(sv / sw);
+                    const auto z = bilinear_renormalised(
+                        fx, fy, long(m.mx), long(m.my),
+                        [&](long i, long j) { return m.code[std::size_t(j) * m.mx + std::size_t(i)] != es::NoData; },
+                        [&](long i, long j) { return m.z[std::size_t(j) * m.mx + std::size_t(i)]; });
+                    if (z) v = float(*z);
                 }
                 elev.values[k] = v;
                 code.values[k] = float(c);

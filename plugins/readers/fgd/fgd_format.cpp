@@ -86,6 +86,8 @@ struct Parser {
         return stack.size() > up ? std::string_view(stack[stack.size() - 1 - up]) : std::string_view();
     }
 
+    void characters(std::string_view t) { if (!skip_depth) text.append(t); }
+
     void start() {
         const std::string_view name = x.local_name();
         if (stack.empty()) {
@@ -307,17 +309,7 @@ File run(XmlStream x, const std::string& path) {
     out.path = path;
     out.encoding = x.encoding();
     Parser p(x, out);
-    bool any = false;
-    while (x.next()) {
-        any = true;
-        switch (x.kind()) {
-            case XmlStream::Kind::Start: p.start(); break;
-            case XmlStream::Kind::End: p.end(); break;
-            case XmlStream::Kind::Text:
-                if (!p.skip_depth) p.text.append(x.text());
-                break;
-        }
-    }
+    const bool any = stream_document(x, p);
     if (!any) throw InputError(path + ": no XML element");
     if (out.dems.empty() && out.features.empty()) {
         std::string others;

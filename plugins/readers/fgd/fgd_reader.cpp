@@ -81,11 +81,7 @@ private:
             if (!f.dems.empty()) lat = 0.5 * (f.dems[0].lat0 + f.dems[0].lat1), lon = 0.5 * (f.dems[0].lon0 + f.dems[0].lon1);
             else if (!f.features.empty() && !f.features[0].rings.empty() && !f.features[0].rings[0].empty())
                 lat = f.features[0].rings[0][0].first, lon = f.features[0].rings[0][0].second;
-            const int z = cmd::nearest_plane_rectangular_zone(lon, lat);
-            throw cmd::OptionError("fgd: " + f.path + " is in latitude/longitude; name the projected CRS to build the "
-                                   "model in with --crs (or --fgd.crs), e.g. EPSG:" + std::to_string(z) + " (" +
-                                   cmd::crs_name(z) + ", the zone whose origin is nearest; the legal zone follows "
-                                   "prefecture borders)");
+            throw cmd::OptionError(cmd::no_target_crs_message(f.path, lon, lat, "fgd"));
         }
         cmd::fgd::Result r = cmd::fgd::to_dataset(files, o);
         const double total_s = clock.seconds();

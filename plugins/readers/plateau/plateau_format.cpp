@@ -126,6 +126,8 @@ struct Parser {
         return nullptr;
     }
 
+    void characters(std::string_view t) { if (want_text && !skip_depth) text.append(t); }
+
     void start() {
         const Ns ns = classify(x.ns());
         const std::string_view name = x.local_name();
@@ -409,17 +411,7 @@ File run(XmlStream x, const std::string& path) {
     out.path = path;
     out.encoding = x.encoding();
     Parser p(x, out);
-    bool any = false;
-    while (x.next()) {
-        any = true;
-        switch (x.kind()) {
-            case XmlStream::Kind::Start: p.start(); break;
-            case XmlStream::Kind::End: p.end(); break;
-            case XmlStream::Kind::Text:
-                if (p.want_text && !p.skip_depth) p.text.append(x.text());
-                break;
-        }
-    }
+    const bool any = stream_document(x, p);
     if (!any) throw InputError(path + ": no XML element");
     for (const auto& b : out.buildings)
         if (b.lod0_footprint.empty() && b.lod0_roof_edge.empty() && b.lod1_surfaces.empty() && b.parts == 0 &&

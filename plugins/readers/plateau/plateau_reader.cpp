@@ -93,10 +93,7 @@ private:
                     lat = b.lod0_footprint[0].exterior[0].lat, lon = b.lod0_footprint[0].exterior[0].lon;
                     break;
                 }
-            const int z = cmd::nearest_plane_rectangular_zone(lon, lat);
-            throw cmd::OptionError(f.path + " is in latitude/longitude; name the projected CRS to build the model in with "
-                                   "--crs (or --plateau.crs), e.g. EPSG:" + std::to_string(z) + " (" + cmd::crs_name(z) +
-                                   ", the zone whose origin is nearest; the legal zone follows prefecture borders)");
+            throw cmd::OptionError(cmd::no_target_crs_message(f.path, lon, lat, "plateau"));
         }
         cmd::plateau::Result r = cmd::plateau::to_dataset(files, o);
         const double total_s = clock.seconds();

@@ -86,19 +86,9 @@ Expect expected_point(const RawDem& r, int col, int row) {
     return {};
 }
 
-cmd::Dataset read_fgd(const std::vector<fs::path>& files, std::vector<std::pair<std::string, std::string>> opts,
-                      nlohmann::json* report = nullptr) {
-    cmd::PluginRegistry reg(cmd::PluginRegistry::default_search_path({}));
-    auto reader = reg.reader("fgd");
-    cmd::OptionSet os("fgd");
-    reader->declare_options(os);
-    for (const auto& [k, v] : opts) os.set(k, v);
-    cmd::Report rep;
-    rep.quiet = true;
-    cmd::Context ctx{rep};
-    cmd::Dataset ds = reader->read(files, ctx);
-    if (report) *report = rep.json;
-    return ds;
+cmd::Dataset read_fgd(const std::vector<fs::path>& files, const std::vector<std::pair<std::string, std::string>>& opts,
+                   nlohmann::json* report = nullptr) {
+    return cmd::test::read_with("fgd", files, opts, report);
 }
 
 std::string parse_error(const std::string& bytes, const std::string& name = "bad.xml") {

@@ -26,19 +26,9 @@ namespace es = cmd::elevation_source;
 
 namespace {
 
-cmd::Dataset read_gdal(const std::vector<fs::path>& files, std::vector<std::pair<std::string, std::string>> opts,
-                       nlohmann::json* report = nullptr) {
-    cmd::PluginRegistry reg(cmd::PluginRegistry::default_search_path({}));
-    auto reader = reg.reader("gdal");
-    cmd::OptionSet os("gdal");
-    reader->declare_options(os);
-    for (const auto& [k, v] : opts) os.set(k, v);
-    cmd::Report rep;
-    rep.quiet = true;
-    cmd::Context ctx{rep};
-    cmd::Dataset ds = reader->read(files, ctx);
-    if (report) *report = rep.json;
-    return ds;
+cmd::Dataset read_gdal(const std::vector<fs::path>& files, const std::vector<std::pair<std::string, std::string>>& opts,
+                   nlohmann::json* report = nullptr) {
+    return cmd::test::read_with("gdal", files, opts, report);
 }
 
 std::string read_error(const std::vector<fs::path>& files, std::vector<std::pair<std::string, std::string>> opts) {

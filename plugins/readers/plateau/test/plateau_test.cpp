@@ -34,19 +34,9 @@ fs::path data_dir() { return fs::path(std::getenv("CMDHUB_SOURCE_DIR")) / "plugi
 const std::string kBldg = "52397519_bldg_6697_op.gml", kDem = "523965_dem_6697_05_op.gml",
                   kTnm = "523855_tnm_6697_op.gml", kFld = "52385721_fld_6697_l1_op.gml";
 
-cmd::Dataset read_plateau(const std::vector<fs::path>& files, std::vector<std::pair<std::string, std::string>> opts,
-                          nlohmann::json* report = nullptr) {
-    cmd::PluginRegistry reg(cmd::PluginRegistry::default_search_path({}));
-    auto reader = reg.reader("plateau");
-    cmd::OptionSet os("plateau");
-    reader->declare_options(os);
-    for (const auto& [k, v] : opts) os.set(k, v);
-    cmd::Report rep;
-    rep.quiet = true;
-    cmd::Context ctx{rep};
-    cmd::Dataset ds = reader->read(files, ctx);
-    if (report) *report = rep.json;
-    return ds;
+cmd::Dataset read_plateau(const std::vector<fs::path>& files, const std::vector<std::pair<std::string, std::string>>& opts,
+                   nlohmann::json* report = nullptr) {
+    return cmd::test::read_with("plateau", files, opts, report);
 }
 
 // The text between <tag ...> and </tag> starting at `from`; npos-safe.
