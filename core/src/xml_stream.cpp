@@ -79,6 +79,8 @@ struct XmlStream::Impl {
     std::string error;
     int error_line = 0;
     bool pending_end = false;  // an empty element's synthesized End is next
+    std::vector<std::string_view> open;  // qualified names of the open elements (libxml2's dictionary strings)
+    long long size = -1;                 // bytes of the input
     Kind kind = Kind::Start;
     ~Impl() {
         if (reader) xmlFreeTextReader(reader);
@@ -123,6 +125,9 @@ XmlStream XmlStream::open_file(const std::filesystem::path& file) {
         }
         return u.ok && u.pending == 0;
     });
+    std::error_code ec;
+    const auto bytes = std::filesystem::file_size(file, ec);
+    if (!ec) impl->size = static_cast<long long>(bytes);
     impl->reader = xmlReaderForFile(impl->name.c_str(), impl->encoding.empty() ? nullptr : impl->encoding.c_str(),
                                     kOptions);
     impl->attach();
@@ -141,6 +146,7 @@ XmlStream XmlStream::open_memory(std::string_view bytes, const std::string& name
         return u.ok && u.pending == 0;
     });
     if (impl->bytes.size() > static_cast<std::size_t>(INT32_MAX)) throw InputError(name + ": too large");
+    impl->size = static_cast<long long>(impl->bytes.size());
     impl->reader = xmlReaderForMemory(impl->bytes.data(), static_cast<int>(impl->bytes.size()), nullptr,
                                       impl->encoding.empty() ? nullptr : impl->encoding.c_str(), kOptions);
     impl->attach();
@@ -157,7 +163,11 @@ bool XmlStream::next() {
     for (;;) {
         const int r = xmlTextReaderRead(m.reader);
         if (r < 0 || !m.error.empty()) {
-            const std::string msg = m.error.empty() ? std::string("malformed XML") : m.error;
+            std::string msg = m.error.empty() ? std::string("malformed XML") : m.error;
+            // libxml2's streaming reader calls a truncated file "extra content":
+            // say where it ends instead.
+            if (!m.open.empty() && m.size >= 0 && xmlTextReaderByteConsumed(m.reader) >= m.size)
+                msg += " (the file ends inside <" + std::string(m.open.back()) + ">: truncated?)";
             const int line = m.error_line > 0 ? m.error_line : xmlTextReaderGetParserLineNumber(m.reader);
             throw InputError(m.name + ": line " + std::to_string(line) + ": XML error: " + msg +
                              (m.encoding.empty() ? "" : " (read as " + m.encoding + ")"));
@@ -167,9 +177,14 @@ bool XmlStream::next() {
             case XML_READER_TYPE_ELEMENT:
                 m.kind = Kind::Start;
                 m.pending_end = xmlTextReaderIsEmptyElement(m.reader) == 1;
+                if (!m.pending_end) {
+                    const xmlChar* q = xmlTextReaderConstName(m.reader);
+                    m.open.emplace_back(q ? reinterpret_cast<const char*>(q) : "");
+                }
                 return true;
             case XML_READER_TYPE_END_ELEMENT:
                 m.kind = Kind::End;
+                if (!m.open.empty()) m.open.pop_back();
                 return true;
             case XML_READER_TYPE_TEXT:
             case XML_READER_TYPE_CDATA:

@@ -75,6 +75,9 @@ TEST(XmlStream, MalformedInputIsOneLineWithTheLine) {
         EXPECT_NE(m.find("XML error"), std::string::npos) << m;
     }
     EXPECT_NE(error_of("<a>\n<b>\n</a>").find("line 3"), std::string::npos) << error_of("<a>\n<b>\n</a>");
+    // A file cut short says where it ends.
+    const std::string cut = error_of("<?xml version=\"1.0\"?>\n<a>\n<g:b xmlns:g=\"urn:g\">1 2 3\n4 5");
+    EXPECT_NE(cut.find("(the file ends inside <g:b>: truncated?)"), std::string::npos) << cut;
     TempDir t;
     EXPECT_THROW(XmlStream::open_file(t / "missing.xml"), InputError);
     std::ofstream(t / "empty.xml").close();
