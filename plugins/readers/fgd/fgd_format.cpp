@@ -311,12 +311,6 @@ File run(XmlStream x, const std::string& path) {
     Parser p(x, out);
     const bool any = stream_document(x, p);
     if (!any) throw InputError(path + ": no XML element");
-    if (out.dems.empty() && out.features.empty()) {
-        std::string others;
-        for (const auto& [k, n] : out.skipped) others += (others.empty() ? "" : ", ") + k + " (" + std::to_string(n) + ")";
-        throw InputError(path + ": no DEM, BldA or Cstline element" + (others.empty() ? "" : "; it has " + others) +
-                         " (the fgd reader takes DEMs, building outlines and coastlines)");
-    }
     return out;
 }
 
@@ -326,6 +320,13 @@ const char* point_type_name(PointType t) {
     for (const auto& [n, k] : kTypes)
         if (k == t) return n.data();
     return "?";
+}
+
+std::string nothing_to_read(const File& f) {
+    if (!(f.dems.empty() && f.features.empty())) return {};
+    std::string others;
+    for (const auto& [k, n] : f.skipped) others += (others.empty() ? "" : ", ") + k + " (" + std::to_string(n) + ")";
+    return f.path + ": no DEM, BldA or Cstline element" + (others.empty() ? "" : "; it has " + others) + " (the fgd reader takes DEMs, building outlines and coastlines)";
 }
 
 File parse_file(const std::string& path) { return run(XmlStream::open_file(path), path); }

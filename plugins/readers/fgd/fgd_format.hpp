@@ -69,8 +69,11 @@ struct File {
 // Parses a whole file. Throws InputError "FILE: line N: problem" for
 // malformed XML, a root element other than FGD's Dataset, a DEM without its
 // envelope, grid or tuple list, a bad tuple, unknown point types, features
-// without coordinates, and files with nothing the reader takes.
+// without coordinates.
 File parse_file(const std::string& path);
+// "FILE: no ... element; it has ..." when the file holds nothing the reader
+// takes (a folder of downloads holds other themes too), "" when it does.
+std::string nothing_to_read(const File& f);
 File parse(std::string_view bytes, const std::string& name);
 
 // The geographic CRS (EPSG) of an FGD srsName, and a note when the label is

@@ -413,22 +413,18 @@ File run(XmlStream x, const std::string& path) {
     Parser p(x, out);
     const bool any = stream_document(x, p);
     if (!any) throw InputError(path + ": no XML element");
-    for (const auto& b : out.buildings)
-        if (b.lod0_footprint.empty() && b.lod0_roof_edge.empty() && b.lod1_surfaces.empty() && b.parts == 0 &&
-            b.unresolved_links == 0) {
-            // A building without LOD0/LOD1 geometry: reported by the mapping, not an error.
-        }
-    if (out.buildings.empty() && out.reliefs.empty() && out.water_bodies.empty()) {
-        std::string others;
-        for (const auto& [k, n] : out.skipped) others += (others.empty() ? "" : ", ") + k + " (" + std::to_string(n) + ")";
-        throw InputError(path + ": no bldg:Building, dem:TINRelief or wtr:WaterBody" +
-                         (others.empty() ? "" : "; it has " + others) +
-                         " (the plateau reader takes buildings, terrain and water bodies)");
-    }
     return out;
 }
 
 }  // namespace
+
+std::string nothing_to_read(const File& f) {
+    if (!(f.buildings.empty() && f.reliefs.empty() && f.water_bodies.empty())) return {};
+    std::string others;
+    for (const auto& [k, n] : f.skipped) others += (others.empty() ? "" : ", ") + k + " (" + std::to_string(n) + ")";
+    return f.path + ": no bldg:Building, dem:TINRelief or wtr:WaterBody" + (others.empty() ? "" : "; it has " + others) +
+           " (the plateau reader takes buildings, terrain and water bodies)";
+}
 
 File parse_file(const std::string& path) { return run(XmlStream::open_file(path), path); }
 File parse(std::string_view bytes, const std::string& name) { return run(XmlStream::open_memory(bytes, name), name); }

@@ -74,8 +74,11 @@ struct File {
 // Throws InputError "FILE: line N: problem": malformed XML, a root other than
 // a CityGML 2.0 (or 1.0) CityModel, coordinate lists of a wrong length or
 // with non-numbers, rings with fewer than 3 points, triangles with other than
-// 3 corners, and files with nothing the reader takes.
+// 3 corners.
 File parse_file(const std::string& path);
+// "FILE: no ... element; it has ..." when the file holds nothing the reader
+// takes (a folder of downloads holds other themes too), "" when it does.
+std::string nothing_to_read(const File& f);
 File parse(std::string_view bytes, const std::string& name);
 
 // The EPSG code of a srsName ("http://www.opengis.net/def/crs/EPSG/0/6697",

@@ -83,7 +83,13 @@ private:
 
         cmd::Stopwatch clock;
         std::vector<cmd::plateau::File> files;
-        for (const auto& p : inputs) files.push_back(cmd::plateau::parse_file(p.string()));
+        std::vector<std::string> unread;  // files with nothing this reader takes: skipped unless all are
+        for (const auto& p : inputs) {
+            cmd::plateau::File f = cmd::plateau::parse_file(p.string());
+            if (std::string m = cmd::plateau::nothing_to_read(f); !m.empty()) unread.push_back(m);
+            else files.push_back(std::move(f));
+        }
+        if (files.empty()) throw cmd::InputError(unread.front());
         const double parse_s = clock.seconds();
         if (o.crs_epsg == 0) {
             double lat = 35.68, lon = 139.69;
@@ -111,6 +117,8 @@ private:
         j["crs_epsg"] = o.crs_epsg;
         j["parse_seconds"] = parse_s;
         j["seconds"] = total_s;
+        for (const auto& u : unread) r.lines.push_back("plateau: skipped " + u);
+        j["skipped_files"] = unread;
         for (const auto& l : r.lines) ctx.report.say(l);
         return ds;
     }

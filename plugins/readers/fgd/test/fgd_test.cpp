@@ -93,7 +93,7 @@ cmd::Dataset read_fgd(const std::vector<fs::path>& files, const std::vector<std:
 
 std::string parse_error(const std::string& bytes, const std::string& name = "bad.xml") {
     try {
-        cmd::fgd::parse(bytes, name);
+        return cmd::fgd::nothing_to_read(cmd::fgd::parse(bytes, name));  // what the reader says of a file alone
     } catch (const cmd::InputError& e) {
         return e.what();
     }
@@ -531,6 +531,22 @@ TEST(FgdCli, ListedWithOptionsAndTheCrsIsRequired) {
     EXPECT_TRUE(cmd::test::one_line(c.err)) << c.err;
     EXPECT_NE(c.err.find("cut.xml: line "), std::string::npos) << c.err;
     EXPECT_FALSE(fs::exists(out));
+}
+
+TEST(FgdCli, AFolderOfDownloadsSkipsTheOtherThemes) {
+    cmd::TempDir t;
+    fs::create_directories(t / "dl");
+    fs::copy(data_dir() / kDem, t / "dl" / kDem);
+    std::ofstream(t / "dl" / "FG-GML-523874-RdEdg-20161001-0001.xml")
+        << "<?xml version=\"1.0\"?><Dataset xmlns=\"http://fgd.gsi.go.jp/spec/2008/FGD_GMLSchema\"><RdEdg/><RdEdg/></Dataset>";
+    nlohmann::json rep;
+    const cmd::Dataset ds = read_fgd({t / "dl"}, {{"crs", "EPSG:6676"}}, &rep);
+    EXPECT_TRUE(ds.grids.count("elevation"));
+    ASSERT_EQ(rep["fgd"]["skipped_files"].size(), 1u);
+    EXPECT_NE(rep["fgd"]["skipped_files"][0].get<std::string>().find("RdEdg-20161001-0001.xml: no DEM, BldA or Cstline element; it has RdEdg (2)"),
+              std::string::npos);
+    fs::remove(t / "dl" / kDem);  // nothing left to read: the error
+    EXPECT_THROW(read_fgd({t / "dl"}, {{"crs", "EPSG:6676"}}), cmd::Error);
 }
 
 TEST(FgdCli, ToCmdAndBack) {

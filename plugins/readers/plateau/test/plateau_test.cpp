@@ -120,7 +120,7 @@ std::string with_first_footprint(std::string s, const std::string& content) {
 
 std::string parse_error(const std::string& bytes, const std::string& name = "bad.gml") {
     try {
-        cmd::plateau::parse(bytes, name);
+        return cmd::plateau::nothing_to_read(cmd::plateau::parse(bytes, name));  // what the reader says of a file alone
     } catch (const cmd::InputError& e) {
         return e.what();
     }
