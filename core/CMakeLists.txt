@@ -30,7 +30,7 @@ target_include_directories(cmdhub_core PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(cmdhub_core
   PUBLIC Boost::boost Boost::filesystem nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS} Threads::Threads
-  PRIVATE $<BUILD_INTERFACE:cmdhub_hdf5> Eigen3::Eigen PkgConfig::PROJ fmt::fmt Boost::program_options)
+  PRIVATE $<BUILD_INTERFACE:cmdhub_hdf5> Eigen3::Eigen PkgConfig::PROJ PkgConfig::LIBXML2 fmt::fmt Boost::program_options)
 target_compile_definitions(cmdhub_core PRIVATE CMDHUB_VERSION="${PROJECT_VERSION}")
 target_compile_options(cmdhub_core PRIVATE -Wall -Wextra)
 

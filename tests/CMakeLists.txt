@@ -30,3 +30,10 @@ set_tests_properties(demo_output_folder PROPERTIES TIMEOUT 60)
 add_test(NAME setup_groups_and_root COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/setup_test.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties(setup_groups_and_root PROPERTIES TIMEOUT 60)
 add_subdirectory(physical)
+
+# Several sources, one model (issue 18): fgd + gdal + plateau through cmdconvert.
+if(TARGET cmd_reader_fgd AND TARGET cmd_reader_gdal AND TARGET cmd_reader_plateau)
+  cmd_add_test(NAME geodata_tests SOURCES geodata_test.cpp LABELS geodata TIMEOUT 240)
+  add_dependencies(geodata_tests cmdconvert cmd_reader_fgd cmd_reader_gdal cmd_reader_plateau cmd_reader_cmd
+                   cmd_writer_cmd cmd_writer_particles cmd_writer_gdal)
+endif()

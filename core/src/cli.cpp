@@ -47,15 +47,20 @@ void add_tool_options(po::options_description& desc, ToolOptions& t) {
         ("quiet,q", po::bool_switch(&t.quiet), "print errors only");
 }
 
-void parse_tool_command_line(const std::vector<std::string>& args, const po::options_description& desc,
-                             const std::string& tool) {
+std::vector<std::pair<std::string, std::string>> parse_tool_command_line(const std::vector<std::string>& args,
+                                                                         const po::options_description& desc,
+                                                                         const std::string& tool) {
+    std::vector<std::pair<std::string, std::string>> in_order;
     try {
         po::variables_map vm;
-        po::store(po::command_line_parser(args).options(desc).run(), vm);
+        const po::parsed_options parsed = po::command_line_parser(args).options(desc).run();
+        for (const auto& o : parsed.options) in_order.push_back({o.string_key, o.value.empty() ? "" : o.value[0]});
+        po::store(parsed, vm);
         po::notify(vm);
     } catch (const po::error& e) {
         throw OptionError(std::string(e.what()) + " (see " + tool + " --help)");
     }
+    return in_order;
 }
 
 int run_tool(const std::string& tool, const std::function<int()>& body, bool print) {

@@ -15,4 +15,17 @@ std::string to_text(double v, int significant) { return fmt::format("{:.{}g}", v
 
 std::string to_fixed(double v, int decimals) { return fmt::format("{:.{}f}", v, decimals); }
 
+std::string with_commas(unsigned long long n) {
+    // Digits from the right, a comma every three (appended, then reversed:
+    // no insert into the middle, which GCC 12 warns about falsely, bug 105651).
+    std::string r;
+    int k = 0;
+    do {
+        if (k++ == 3) r.push_back(','), k = 1;
+        r.push_back(char('0' + n % 10));
+        n /= 10;
+    } while (n);
+    return std::string(r.rbegin(), r.rend());
+}
+
 }  // namespace cmd

@@ -3,6 +3,7 @@
 // way to write a number (issue 15). Numbers are formatted with {fmt} (Debian
 // libfmt-dev) inside the core, so that including this header needs nothing
 // beyond the standard library.
+#include <cstddef>
 #include <string>
 #include <string_view>
 
@@ -20,5 +21,8 @@ std::string to_text(double v, int significant = 6);
 // `v` with `decimals` digits after the point, as printf's "%.<decimals>f"
 // ("3.140" for decimals = 3).
 std::string to_fixed(double v, int decimals);
+
+// A count with a comma every three digits: 12345678 -> "12,345,678".
+std::string with_commas(unsigned long long n);
 
 }  // namespace cmd
