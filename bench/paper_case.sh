@@ -47,8 +47,8 @@ cat >"$out/paper.ini" <<INI
 [time]
 end = 25
 dt = 0.00125
-max_steps = $steps
-progress_every = 30
+max-steps = $steps
+progress-every = 30
 [fluid]
 rho0 = 1000
 nu = 1.0e-6

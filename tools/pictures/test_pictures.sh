@@ -226,7 +226,7 @@ bad bad_forces_csv "building_forces.csv: no column 'f_horizontal'" "$work/run_h"
 sph_plugin=${CMDHUB_PLUGIN_PATH:-}/libcmd_solver_sph.so
 if [ -n "${CMDSOLVE:-}" ] && [ -x "$CMDSOLVE" ] && [ -f "$sph_plugin" ]; then
   cp "$work/run/snapshots/snap_000000.h5" "$work/model.h5"
-  printf '[time]\nend = 0.1\nmax_steps = 30\noutput_every = 0.02\n[fluid]\nmax_speed = 8\n[domain]\nopen = x- x+ y- y+\n' \
+  printf '[time]\nend = 0.1\nmax-steps = 30\noutput-every = 0.02\n[fluid]\nmax-speed = 8\n[domain]\nopen = x- x+ y- y+\n' \
     >"$work/case.ini"
   if "$CMDSOLVE" --solver sph --model "$work/model.h5" --case "$work/case.ini" --output "$work/solved" \
        >"$work/solve.out" 2>&1; then

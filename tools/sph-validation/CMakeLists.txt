@@ -22,8 +22,11 @@ if(CMDHUB_BUILD_TESTS)
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_cmdsolve.sh poiseuille ${CMAKE_CURRENT_BINARY_DIR}/e2e-np2 2)
   add_test(NAME sph_cmdsolve_errors_np_2
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_cmdsolve.sh errors ${CMAKE_CURRENT_BINARY_DIR}/e2e-errors-np2 2)
+  # Case files with the keys' old snake_case spellings still run, one warning line per old key (issue 15).
+  add_test(NAME sph_cmdsolve_old_spelling
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_cmdsolve.sh old_spelling ${CMAKE_CURRENT_BINARY_DIR}/e2e-old-spelling)
   set_tests_properties(sph_cmdsolve_poiseuille_np_1 sph_cmdsolve_errors sph_cmdsolve_poiseuille_np_2
-                       sph_cmdsolve_errors_np_2 PROPERTIES ENVIRONMENT "${_env}" TIMEOUT 600)
+                       sph_cmdsolve_errors_np_2 sph_cmdsolve_old_spelling PROPERTIES ENVIRONMENT "${_env}" TIMEOUT 600)
   # ParaView opens a run's time series (snapshots.xmf): each of its XDMF
   # readers (Xdmf3ReaderS, Xdmf3ReaderT, the legacy XDMFReader) must see 3
   # steps of 234 points in 234 vertex cells with the solver's arrays

@@ -5,6 +5,8 @@
 #   test_cmdsolve.sh errors WORKDIR [NP]       bad input gives one line and exit 1 (2 for usage errors)
 #   test_cmdsolve.sh series WORKDIR [NP]       a 1 s Poiseuille run with 3 snapshots in WORKDIR/run,
 #                                              for the ParaView check of its snapshots.xmf
+#   test_cmdsolve.sh old_spelling WORKDIR      case files with the keys' old snake_case spellings
+#                                              still run, with one warning line per old key
 # (errors: without NP cmdsolve runs as a single process, with NP under mpirun -q)
 set -u
 here=$(cd "$(dirname "$0")" && pwd)
@@ -25,7 +27,7 @@ if [ "$what" = poiseuille ]; then
   grep -q '"max_speed_exceeded": false' "$work/run/report.json" || fail "max_speed_exceeded should be false"
   # A max_speed below the flow's (0.41 m/s at t = 20 s) is said once, on stdout, and in the report.
   "$MPIEXEC" -np "${np:-1}" --oversubscribe "$CMDSOLVE" --solver sph --model "$work/model.h5" \
-      --case "$here/cases/poiseuille.ini" --output "$work/slow" --sph.time.end 20 --sph.fluid.max_speed 0.2 \
+      --case "$here/cases/poiseuille.ini" --output "$work/slow" --sph.time.end 20 --sph.fluid.max-speed 0.2 \
       --sph.time.dt 0.0125 >"$work/slow.out" || fail "cmdsolve (max_speed 0.2) exit $?"
   [ "$(grep -c 'warning: max|v|' "$work/slow.out")" -eq 1 ] || fail "no single max_speed warning"
   grep -q '"max_speed_exceeded": true' "$work/slow/report.json" || fail "max_speed_exceeded should be true"
@@ -38,12 +40,48 @@ if [ "$what" = series ]; then
   # snapshots at t = 0, 0.5 and 1 s; on NP ranks the collective writer makes them.
   "$SPH_MODEL" make poiseuille --d0 1 --output "$work/model.h5" >/dev/null || fail "model"
   "$MPIEXEC" -np "${np:-1}" --oversubscribe "$CMDSOLVE" --solver sph --model "$work/model.h5" \
-      --case "$here/cases/poiseuille.ini" --output "$work/run" --sph.time.end 1 --sph.time.output_every 0.5 \
+      --case "$here/cases/poiseuille.ini" --output "$work/run" --sph.time.end 1 --sph.time.output-every 0.5 \
       >"$work/run.out" || { cat "$work/run.out"; fail "cmdsolve exit $?"; }
   for f in snapshots.xmf snapshots/snap_000000.h5 snapshots/snap_000001.h5 snapshots/snap_000002.h5; do
     [ -f "$work/run/$f" ] || fail "missing $f"
   done
   [ ! -e "$work/run/snapshots/snap_000003.h5" ] || fail "more than 3 snapshots"
+  echo "PASS"
+  exit 0
+fi
+
+if [ "$what" = old_spelling ]; then
+  # Issue 15: the case keys are kebab-case; a case file of before the rename
+  # (output_every, max_speed, ...) runs as it did, the same snapshots, with
+  # one 'warning:' line for each old key on stderr (and in the report).
+  "$SPH_MODEL" make poiseuille --d0 1 --output "$work/model.h5" >/dev/null || fail "model"
+  solve() {  # case, run folder
+    "$CMDSOLVE" --solver sph --model "$work/model.h5" --case "$1" --output "$work/$2" --sph.time.end 1 \
+        >"$work/$2.out" 2>"$work/$2.err" || { cat "$work/$2.err"; fail "cmdsolve ($2) exit $?"; }
+  }
+  solve "$here/cases/poiseuille.ini" new
+  [ ! -s "$work/new.err" ] || { cat "$work/new.err"; fail "the kebab-case case file gives warnings"; }
+  # One old key: one line.
+  sed 's/^output-every *=/output_every =/' "$here/cases/poiseuille.ini" >"$work/one_old.ini"
+  grep -q '^output_every' "$work/one_old.ini" || fail "one_old.ini has no old key"
+  solve "$work/one_old.ini" one_old
+  [ "$(wc -l <"$work/one_old.err")" -eq 1 ] || { cat "$work/one_old.err"; fail "one old key: not one line"; }
+  grep -qF "cmdsolve: warning: sph: 'time.output_every' is the old spelling of 'time.output-every'" \
+      "$work/one_old.err" || { cat "$work/one_old.err"; fail "one old key: not the warning"; }
+  grep -q '"warnings"' "$work/one_old/report.json" || fail "one old key: no warnings in report.json"
+  # Every key in its old spelling (the case file as it was): one line for each
+  # distinct old key ([boundary.1] and [boundary.2] wall_point are two).
+  perl -pe 's/^([a-z0-9]+(?:-[a-z0-9]+)+)(\s*=)/($k = $1) =~ tr{-}{_}; "$k$2"/e' "$here/cases/poiseuille.ini" >"$work/all_old.ini"
+  old=$(grep -cE '^[a-z0-9]+(_[a-z0-9]+)+ *=' "$work/all_old.ini")
+  [ "$old" -ge 8 ] || fail "all_old.ini has only $old old keys"
+  solve "$work/all_old.ini" all_old
+  [ "$(grep -c 'is the old spelling of' "$work/all_old.err")" -eq "$old" ] || { cat "$work/all_old.err"; fail "all old: not $old warning lines"; }
+  [ "$(wc -l <"$work/all_old.err")" -eq "$old" ] || { cat "$work/all_old.err"; fail "all old: other lines on stderr"; }
+  for k in 0 1; do
+    cmp -s "$work/new/snapshots/snap_00000$k.h5" "$work/all_old/snapshots/snap_00000$k.h5" ||
+      h5diff -q "$work/new/snapshots/snap_00000$k.h5" "$work/all_old/snapshots/snap_00000$k.h5" ||
+      fail "snapshot $k differs between the old and the new spelling"
+  done
   echo "PASS"
   exit 0
 fi
@@ -86,7 +124,7 @@ check bad_output "cannot create the output folder" --solver sph --model "$work/m
 # one line naming it, every rank stops, and no snapshot is left without its sidecar.
 mkdir -p "$work/r7/snapshots/snap_000001.h5.xmf"
 check unwritable_snapshot "snap_000001.h5.xmf" --solver sph --model "$work/model.h5" \
-  --case "$here/cases/poiseuille.ini" --output "$work/r7" --sph.time.end 1 --sph.time.output_every 0.5
+  --case "$here/cases/poiseuille.ini" --output "$work/r7" --sph.time.end 1 --sph.time.output-every 0.5
 [ -f "$work/r7/snapshots/snap_000000.h5" ] || fail "unwritable_snapshot: first snapshot not kept"
 [ ! -e "$work/r7/snapshots/snap_000001.h5" ] || fail "unwritable_snapshot: a snapshot without its sidecar was left"
 "$CMDSOLVE" --help-plugin sph --plugin-path "$CMDHUB_PLUGIN_PATH" >"$work/help.out" || fail "--help-plugin"

@@ -32,7 +32,7 @@ int main(int argc, char** argv) {
     cmd::OptionSet set("sph");
     cfg.declare(set);
     set.set("fluid.nu", "1e-6");
-    set.set("fluid.max_speed", std::to_string(std::sqrt(2 * g * 2 * a)));
+    set.set("fluid.max-speed", std::to_string(std::sqrt(2 * g * 2 * a)));
     cfg.finalize();
     cmd::sph::StartState st;
     {

@@ -102,7 +102,7 @@ TEST(SphWallBoundary, DISABLED_Basin) {
     s.walls_y = std::getenv("SPH_BASIN_SLAB") == nullptr;
     const double g = 9.81, H = fz * (s.bcc ? cmd::sph::bcc_cube_side(d0) : d0);
     std::vector<std::pair<std::string, std::string>> kv = {
-        {"fluid.max_speed", std::to_string(std::sqrt(2 * g * H))}, {"time.end", std::to_string(t_end)},
+        {"fluid.max-speed", std::to_string(std::sqrt(2 * g * H))}, {"time.end", std::to_string(t_end)},
         {"sph.dimensions", two_d ? "2" : "3"}};
     if (!s.walls_y) {
         const double c = s.bcc ? cmd::sph::bcc_cube_side(d0) : d0;

@@ -30,7 +30,7 @@ std::vector<FrontPoint> run_dam_break(double a, int per_a,
     const double g = 9.81;
     std::vector<std::pair<std::string, std::string>> kv = {
         {"sph.dimensions", "2"}, {"fluid.nu", "1e-6"},
-        {"fluid.max_speed", std::to_string(std::sqrt(2 * g * 2 * a))},
+        {"fluid.max-speed", std::to_string(std::sqrt(2 * g * 2 * a))},
         {"time.end", std::to_string(3.1 * std::sqrt(a / (2 * g)))}};
     kv.insert(kv.end(), extra.begin(), extra.end());
     auto cfg = sphtest::make_config(kv);

@@ -69,10 +69,10 @@ RitterResult ritter_dam_break(int per_H, int L_H, int down_H) {
     const double a = 0.2 * H;  // arrival: deeper than a
     auto cfg = sphtest::make_config({{"sph.dimensions", "2"},
                                      {"fluid.nu", "1e-6"},
-                                     {"fluid.max_speed", std::to_string(2 * c)},
+                                     {"fluid.max-speed", std::to_string(2 * c)},
                                      {"time.end", std::to_string(T)},
                                      {"hazard.grid", grid.string()},
-                                     {"hazard.arrival_depth", std::to_string(a)}});
+                                     {"hazard.arrival-depth", std::to_string(a)}});
     cmd::sph::StartState st;
     st.particles = cmd::sph::tank_model(s);
     st.d0 = d0;
@@ -192,9 +192,9 @@ TankRun tank_at_rest(double t_end) {
     }
     auto cfg = sphtest::make_config({{"sph.dimensions", "2"},
                                      {"fluid.nu", "1e-6"},
-                                     {"fluid.max_speed", std::to_string(std::sqrt(2 * g * H))},
+                                     {"fluid.max-speed", std::to_string(std::sqrt(2 * g * H))},
                                      {"time.end", std::to_string(t_end)},
-                                     {"time.output_every", "0.1"},
+                                     {"time.output-every", "0.1"},
                                      {"hazard.grid", grid.string()},
                                      {"hazard.every", "0.01"},
                                      {"hazard.forces", "true"},
@@ -402,7 +402,7 @@ TEST(SphHazard, GaugeFileNamedOldFormAndErrors) {
 TEST(SphHazard, BadGridFileNamesFileAndLayer) {
     const fs::path dir = scratch("badgrid");
     auto make = [&](const std::string& grid, const std::string& layer = "elevation") {
-        auto cfg = sphtest::make_config({{"fluid.max_speed", "1"}, {"hazard.grid", grid}, {"hazard.grid_layer", layer}});
+        auto cfg = sphtest::make_config({{"fluid.max-speed", "1"}, {"hazard.grid", grid}, {"hazard.grid-layer", layer}});
         cmd::sph::HazardRecorder rec(cfg, cmd::sph::Communicator{});
     };
     try {
@@ -418,7 +418,7 @@ TEST(SphHazard, BadGridFileNamesFileAndLayer) {
         make(grid.string(), "dem");
         ADD_FAILURE();
     } catch (const cmd::InputError& e) {
-        EXPECT_NE(std::string(e.what()).find("grid.cmd.h5: no grid layer 'dem' (hazard.grid_layer); its grid layers: "
+        EXPECT_NE(std::string(e.what()).find("grid.cmd.h5: no grid layer 'dem' (hazard.grid-layer); its grid layers: "
                                              "elevation"),
                   std::string::npos)
             << e.what();
@@ -435,13 +435,13 @@ TEST(SphHazard, BadGridFileNamesFileAndLayer) {
     }
     // Bad values name their key.
     try {
-        sphtest::make_config({{"fluid.max_speed", "1"}, {"hazard.every", "-1"}});
+        sphtest::make_config({{"fluid.max-speed", "1"}, {"hazard.every", "-1"}});
         ADD_FAILURE();
     } catch (const cmd::OptionError& e) {
         EXPECT_NE(std::string(e.what()).find("hazard.every: must be >= 0"), std::string::npos) << e.what();
     }
     // A model outside the grid.
-    auto cfg = sphtest::make_config({{"fluid.max_speed", "1"}, {"hazard.grid", grid.string()}});
+    auto cfg = sphtest::make_config({{"fluid.max-speed", "1"}, {"hazard.grid", grid.string()}});
     cmd::sph::HazardRecorder rec(cfg, cmd::sph::Communicator{});
     cmd::ParticleData p;
     p.push(50, 0, 0.5, cmd::kFluid, 1, 1);

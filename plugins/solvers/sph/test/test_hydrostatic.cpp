@@ -36,7 +36,7 @@ TankResult run_tank(int dims, double d0, int n, double t_end,
     const double layer_dz = s.bcc ? 0.5 * cell : d0;                // spacing of the particle layers
     const double H = n * cell;                                      // water depth (top layer + half a spacing)
     std::vector<std::pair<std::string, std::string>> kv = {
-        {"fluid.rho0", "1000"}, {"fluid.nu", "1e-6"}, {"fluid.max_speed", std::to_string(std::sqrt(2 * g * H))},
+        {"fluid.rho0", "1000"}, {"fluid.nu", "1e-6"}, {"fluid.max-speed", std::to_string(std::sqrt(2 * g * H))},
         {"time.end", std::to_string(t_end)}, {"forces.gravity", "0 0 -9.81"},
         {"sph.dimensions", std::to_string(dims)}};
     if (dims == 3) kv.push_back({"domain.periodic", "y"});
@@ -125,9 +125,9 @@ TEST(SphHydrostatic, TankAtRest2D) {
 // of it over the second half of the run; layer pressure within 2 % of
 // rho0 g depth below the top 3 d0 and above the bottom d0.
 TEST(SphHydrostaticLong, TankAtRest3DSlabWithDensityDiffusion) {
-    std::vector<std::pair<std::string, std::string>> extra = {{"sph.density_diffusion", "0.1"},
-                                                              {"sph.density_diffusion_hydrostatic", "true"},
-                                                              {"sph.artificial_viscosity", "0.1"}};
+    std::vector<std::pair<std::string, std::string>> extra = {{"sph.density-diffusion", "0.1"},
+                                                              {"sph.density-diffusion-hydrostatic", "true"},
+                                                              {"sph.artificial-viscosity", "0.1"}};
     // SPH_TANK_KEY / SPH_TANK_VALUE add a key (for exploring).
     if (std::getenv("SPH_TANK_KEY") && std::getenv("SPH_TANK_VALUE"))
         extra.push_back({std::getenv("SPH_TANK_KEY"), std::getenv("SPH_TANK_VALUE")});
@@ -149,9 +149,9 @@ TEST(SphHydrostaticLong, TankAtRest3DSlabPaperScheme) {
 // (--gtest_also_run_disabled_tests; SPH_TANK_WHERE=1 prints where the fastest
 // particle is).
 TEST(SphHydrostaticLong, DISABLED_TankAtRest3DSlabSimpleCubic) {
-    std::vector<std::pair<std::string, std::string>> extra = {{"sph.density_diffusion", "0.1"},
-                                                              {"sph.density_diffusion_hydrostatic", "true"},
-                                                              {"sph.artificial_viscosity", "0.1"}};
+    std::vector<std::pair<std::string, std::string>> extra = {{"sph.density-diffusion", "0.1"},
+                                                              {"sph.density-diffusion-hydrostatic", "true"},
+                                                              {"sph.artificial-viscosity", "0.1"}};
     auto r = run_tank(3, 0.05, 20, 1.0, extra, false);
     EXPECT_LT(r.worst_pressure, 0.02);
     EXPECT_LT(r.late_rms_ratio, 0.01);

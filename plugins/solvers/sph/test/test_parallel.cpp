@@ -57,7 +57,7 @@ Case dam_break_3d() {
     const double a = 0.1, g = 9.81;
     const int per_a = 8;
     Case c{cmd::sph::dam_break_model(a, per_a, 2.0, false, 8), a / per_a, {}};
-    c.keys = {{"fluid.nu", "1e-6"}, {"fluid.max_speed", std::to_string(std::sqrt(2 * g * 2 * a))},
+    c.keys = {{"fluid.nu", "1e-6"}, {"fluid.max-speed", std::to_string(std::sqrt(2 * g * 2 * a))},
               {"time.end", "10"}, {"domain.open", "x+"}};
     return c;
 }
@@ -65,11 +65,11 @@ Case dam_break_3d() {
 // decomposition's cuts cross a periodic axis.
 Case poiseuille_slab() {
     Case c{cmd::sph::channel_model(1.0, 20, 12, 3, 3), 1.0, {}};
-    c.keys = {{"fluid.rho0", "1000"}, {"fluid.nu", "1"}, {"fluid.max_speed", "1"}, {"time.dt", "0.0125"},
-              {"time.end", "100"}, {"forces.gravity", "0 0 0"}, {"forces.body_force", "0.02 0 0"},
+    c.keys = {{"fluid.rho0", "1000"}, {"fluid.nu", "1"}, {"fluid.max-speed", "1"}, {"time.dt", "0.0125"},
+              {"time.end", "100"}, {"forces.gravity", "0 0 0"}, {"forces.body-force", "0.02 0 0"},
               {"domain.periodic", "x y"},
-              {"boundary.*.wall_point", "1:0 0 0"}, {"boundary.*.wall_normal", "1:0 0 1"},
-              {"boundary.*.wall_point", "2:0 0 20"}, {"boundary.*.wall_normal", "2:0 0 -1"}};
+              {"boundary.*.wall-point", "1:0 0 0"}, {"boundary.*.wall-normal", "1:0 0 1"},
+              {"boundary.*.wall-point", "2:0 0 20"}, {"boundary.*.wall-normal", "2:0 0 -1"}};
     return c;
 }
 
@@ -248,7 +248,7 @@ TEST(SphParallel, CheckpointContinuesOnAnotherRankCount) {
     rep.quiet = true;
     // 30 steps on P ranks, checkpoint; then to 60 steps on P - 1 ranks.
     const std::string t1 = std::to_string(30 * dt), t2 = std::to_string(60 * dt), sdt = std::to_string(dt);
-    cmd::sph::run_case(with(keys, {{"time.dt", sdt}, {"time.end", t1}, {"time.checkpoint_every", t1}}),
+    cmd::sph::run_case(with(keys, {{"time.dt", sdt}, {"time.end", t1}, {"time.checkpoint-every", t1}}),
                        {fs::path(dir) / "model.h5", fs::path(dir) / "part", ""}, rep, Communicator::world());
     MPI_Comm sub;
     MPI_Comm_split(MPI_COMM_WORLD, r < P - 1 ? 0 : MPI_UNDEFINED, r, &sub);
@@ -329,7 +329,7 @@ HazardTank hazard_tank(const std::string& dir) {
         std::ofstream(fs::path(dir) / "gauges.csv") << "name,x,y\nreservoir,0.3,0\ndownstream,0.9,0\n";
     }
     MPI_Barrier(MPI_COMM_WORLD);
-    c.keys = {{"sph.dimensions", "2"}, {"fluid.nu", "1e-6"}, {"fluid.max_speed", std::to_string(std::sqrt(2 * 9.81))},
+    c.keys = {{"sph.dimensions", "2"}, {"fluid.nu", "1e-6"}, {"fluid.max-speed", std::to_string(std::sqrt(2 * 9.81))},
               {"hazard.grid", (fs::path(dir) / "grid.cmd.h5").string()}, {"hazard.forces", "true"},
               {"probes.file", (fs::path(dir) / "gauges.csv").string()}};
     return c;
@@ -408,7 +408,7 @@ TEST(SphParallel, HazardOutputsContinueOverACheckpointOnAnyRankCount) {
     MPI_Barrier(MPI_COMM_WORLD);
     // dt = 2.5e-4 s (below 0.25 d0 / c0 = 2.8e-4 s), so that the times are exact decimals.
     t.keys.insert(t.keys.end(), {{"time.dt", "0.00025"}, {"hazard.every", "0.00175"}, {"probes.every", "0.001"},
-                                 {"time.progress_every", "1e9"}});
+                                 {"time.progress-every", "1e9"}});
     auto run = [&](std::vector<std::pair<std::string, std::string>> more, const fs::path& out,
                    const Communicator& comm) {
         auto kv = t.keys;
@@ -420,7 +420,7 @@ TEST(SphParallel, HazardOutputsContinueOverACheckpointOnAnyRankCount) {
     };
     const std::string from = (d / "part" / "checkpoint.json").string();
     run({{"time.end", "0.015"}}, d / "full", Communicator::world());
-    run({{"time.end", "0.0075"}, {"time.checkpoint_every", "0.0075"}}, d / "part", Communicator::world());
+    run({{"time.end", "0.0075"}, {"time.checkpoint-every", "0.0075"}}, d / "part", Communicator::world());
     const auto same = run({{"time.end", "0.015"}, {"restart.from", from}}, d / "same", Communicator::world());
     EXPECT_EQ(same.json["sph"]["last_step"], 60);
     EXPECT_EQ(same.json["sph"]["hazard"]["restart"], "continued");

@@ -59,8 +59,8 @@ fs::path falling_model(const fs::path& dir) {
 }
 
 KV dam_keys() {
-    return {{"sph.dimensions", "2"}, {"fluid.max_speed", "4.5"}, {"sph.reorder_every", "7"},
-            {"time.progress_every", "1e9"}};
+    return {{"sph.dimensions", "2"}, {"fluid.max-speed", "4.5"}, {"sph.reorder-every", "7"},
+            {"time.progress-every", "1e9"}};
 }
 
 // The dam break with every hazard output: maps on the tank's grid (cells of
@@ -73,8 +73,8 @@ KV hazard_keys(const fs::path& dir) {
     const fs::path grid = sphtest::write_tank_grid(dir, 0.05, 40, 6676, &b);
     std::ofstream(dir / "gauges.csv") << "name,x,y\nreservoir,0.25,0\nfront,0.8,0\nfar,1.6,0\n";
     KV k = dam_keys();
-    k.insert(k.end(), {{"time.output_every", "0.05"}, {"hazard.grid", grid.string()}, {"hazard.every", "0.004"},
-                       {"hazard.arrival_depth", "0.05"}, {"hazard.forces", "true"},
+    k.insert(k.end(), {{"time.output-every", "0.05"}, {"hazard.grid", grid.string()}, {"hazard.every", "0.004"},
+                       {"hazard.arrival-depth", "0.05"}, {"hazard.forces", "true"},
                        {"probes.file", (dir / "gauges.csv").string()}, {"probes.every", "0.015"}});
     return k;
 }
@@ -110,14 +110,14 @@ TEST(SphRun, RestartContinuesBitForBit) {
     // Uninterrupted run to 0.1 s.
     KV full = keys;
     full.push_back({"time.end", "0.1"});
-    full.push_back({"time.output_every", "0.05"});
+    full.push_back({"time.output-every", "0.05"});
     cmd::Report r_full;
     r_full.quiet = true;
     cmd::sph::run_case(sphtest::make_config(full), {model, dir / "full", ""}, r_full, {});
     // Run to 0.05 s with a checkpoint there, then restart it to 0.1 s.
     KV first = keys;
     first.push_back({"time.end", "0.05"});
-    first.push_back({"time.checkpoint_every", "0.05"});
+    first.push_back({"time.checkpoint-every", "0.05"});
     cmd::Report r1;
     r1.quiet = true;
     cmd::sph::run_case(sphtest::make_config(first), {model, dir / "part", ""}, r1, {});
@@ -154,9 +154,9 @@ TEST(SphRun, RestartContinuesBitForBit) {
 TEST(SphRun, ParticleLeavingClosedDomainIsAFaultNamingStepAndParticle) {
     const fs::path dir = scratch("fault");
     const fs::path model = falling_model(dir);
-    KV keys = {{"sph.dimensions", "2"}, {"fluid.max_speed", "5"}, {"time.end", "0.6"},
-               {"time.output_every", "0.1"}, {"domain.min", "-1 -1 0.5"}, {"domain.max", "2 1 3"},
-               {"time.progress_every", "1e9"}};
+    KV keys = {{"sph.dimensions", "2"}, {"fluid.max-speed", "5"}, {"time.end", "0.6"},
+               {"time.output-every", "0.1"}, {"domain.min", "-1 -1 0.5"}, {"domain.max", "2 1 3"},
+               {"time.progress-every", "1e9"}};
     cmd::Report r;
     r.quiet = true;
     try {
@@ -178,7 +178,7 @@ TEST(SphRun, NonFiniteStateIsAFaultAndLastGoodSnapshotIsKept) {
     const fs::path model = dam_model(dir);
     KV keys = dam_keys();
     keys.push_back({"time.end", "1"});
-    keys.push_back({"time.output_every", "0.002"});
+    keys.push_back({"time.output-every", "0.002"});
     // Far too long a step: the scheme blows up within a few steps.
     keys.push_back({"time.dt", "0.02"});
     cmd::Report r;
@@ -201,9 +201,9 @@ TEST(SphRun, NonFiniteStateIsAFaultAndLastGoodSnapshotIsKept) {
 TEST(SphRun, OpenSideRemovesAndCountsFluid) {
     const fs::path dir = scratch("open");
     falling_model(dir);
-    KV keys = {{"sph.dimensions", "2"}, {"fluid.max_speed", "5"}, {"time.end", "0.6"},
+    KV keys = {{"sph.dimensions", "2"}, {"fluid.max-speed", "5"}, {"time.end", "0.6"},
                {"domain.min", "-1 -1 0.5"}, {"domain.max", "2 1 3"}, {"domain.open", "z-"},
-               {"time.progress_every", "1e9"}};
+               {"time.progress-every", "1e9"}};
     cmd::Report r;
     r.quiet = true;
     cmd::sph::run_case(sphtest::make_config(keys), {dir / "model.h5", dir / "run", ""}, r, {});
@@ -221,12 +221,12 @@ TEST(SphRun, BadCaseValuesNameTheKey) {
             EXPECT_NE(std::string(e.what()).find(part), std::string::npos) << e.what();
         }
     };
-    expect_msg({{"fluid.max_speed", "1"}, {"sph.cell_factor", "1.5"}}, "sph.cell_factor");
+    expect_msg({{"fluid.max-speed", "1"}, {"sph.cell-factor", "1.5"}}, "sph.cell-factor");
     expect_msg({{"fluid.c0", "0"}}, "fluid.c0");
-    expect_msg({{"fluid.max_speed", "1"}, {"domain.periodic", "x w"}}, "domain.periodic");
-    expect_msg({{"fluid.max_speed", "1"}, {"boundary.*.velocity", "2:1 0"}}, "boundary.2.velocity");
-    expect_msg({{"fluid.max_speed", "1"}, {"boundary.*.velocity", "top:1 0 0"}}, "boundary.*.velocity");
-    expect_msg({{"fluid.max_speed", "1"}, {"restart.hazard", "maybe"}}, "restart.hazard: must be 'continue' or 'afresh'");
+    expect_msg({{"fluid.max-speed", "1"}, {"domain.periodic", "x w"}}, "domain.periodic");
+    expect_msg({{"fluid.max-speed", "1"}, {"boundary.*.velocity", "2:1 0"}}, "boundary.2.velocity");
+    expect_msg({{"fluid.max-speed", "1"}, {"boundary.*.velocity", "top:1 0 0"}}, "boundary.*.velocity");
+    expect_msg({{"fluid.max-speed", "1"}, {"restart.hazard", "maybe"}}, "restart.hazard: must be 'continue' or 'afresh'");
 }
 
 TEST(SphRun, ProbesRecordDepthAndVelocityOfTankAtRest) {
@@ -243,9 +243,9 @@ TEST(SphRun, ProbesRecordDepthAndVelocityOfTankAtRest) {
         std::ofstream f(dir / "gauges.csv");
         f << "# x, y\n0.5, 0\n\n5.0, 0  # outside the tank: no water\n";
     }
-    KV keys = {{"sph.dimensions", "2"}, {"fluid.max_speed", "4.43"}, {"time.end", "0.2"},
-               {"time.output_every", "0.1"}, {"probes.file", (dir / "gauges.csv").string()},
-               {"time.progress_every", "1e9"}};
+    KV keys = {{"sph.dimensions", "2"}, {"fluid.max-speed", "4.43"}, {"time.end", "0.2"},
+               {"time.output-every", "0.1"}, {"probes.file", (dir / "gauges.csv").string()},
+               {"time.progress-every", "1e9"}};
     cmd::Report r;
     r.quiet = true;
     cmd::sph::run_case(sphtest::make_config(keys), {dir / "model.h5", dir / "run", ""}, r, {});
@@ -273,7 +273,7 @@ TEST(SphRun, ProbesRecordDepthAndVelocityOfTankAtRest) {
         f << "0.5, 0\n0.5\n";
     }
     keys.back() = {"probes.file", (dir / "bad.csv").string()};
-    keys.push_back({"time.progress_every", "1e9"});
+    keys.push_back({"time.progress-every", "1e9"});
     try {
         cmd::sph::run_case(sphtest::make_config(keys), {dir / "model.h5", dir / "run2", ""}, r, {});
         FAIL() << "accepted";
@@ -293,7 +293,7 @@ TEST(SphRun, RestartContinuesHazardOutputsBitForBit) {
     const fs::path model = dam_model(dir, true);
     const KV keys = hazard_keys(dir);
     run(keys, {{"time.end", "0.1"}}, model, dir / "full");
-    run(keys, {{"time.end", "0.05"}, {"time.checkpoint_every", "0.025"}}, model, dir / "part");
+    run(keys, {{"time.end", "0.05"}, {"time.checkpoint-every", "0.025"}}, model, dir / "part");
     // One checkpoint is left (the one at 0.025 s is removed), its hazard
     // state beside it and named by it.
     nlohmann::json cp;
@@ -348,7 +348,7 @@ TEST(SphRun, RestartWithChangedHazardSettingsIsAnErrorNamingCheckpointAndSetting
     const fs::path dir = scratch("hazard_mismatch");
     const fs::path model = dam_model(dir, true);
     const KV keys = hazard_keys(dir);
-    run(keys, {{"time.end", "0.01"}, {"time.checkpoint_every", "0.01"}}, model, dir / "cp");
+    run(keys, {{"time.end", "0.01"}, {"time.checkpoint-every", "0.01"}}, model, dir / "cp");
     const std::string from = (dir / "cp" / "checkpoint.json").string();
     auto with = [&](KV more) {
         KV k = keys;
@@ -375,7 +375,7 @@ TEST(SphRun, RestartWithChangedHazardSettingsIsAnErrorNamingCheckpointAndSetting
         }
     };
     fails({{"hazard.every", "0.008"}}, "hazard.every is 0.008, was 0.004");
-    fails({{"hazard.arrival_depth", "0.1"}}, "hazard.arrival_depth is 0.1, was 0.05");
+    fails({{"hazard.arrival-depth", "0.1"}}, "hazard.arrival-depth is 0.1, was 0.05");
     fails({{"hazard.forces", "false"}}, "hazard.forces is false, was true");
     fails({{"probes.every", "0.02"}}, "the gauge interval probes.every is 0.02 s, was 0.015 s");
     fails({{"probes.file", ""}}, "probes.file is empty, the checkpoint has the gauges of '" +
@@ -449,7 +449,7 @@ TEST(SphRun, RestartFromCheckpointWithoutHazardStateStartsHazardAfreshWithWarnin
     const fs::path dir = scratch("hazard_old");
     const fs::path model = dam_model(dir, true);
     const KV keys = hazard_keys(dir);
-    run(keys, {{"time.end", "0.01"}, {"time.checkpoint_every", "0.01"}}, model, dir / "cp");
+    run(keys, {{"time.end", "0.01"}, {"time.checkpoint-every", "0.01"}}, model, dir / "cp");
     const fs::path cpj = dir / "cp" / "checkpoint.json";
     nlohmann::json cp;
     std::ifstream(cpj) >> cp;

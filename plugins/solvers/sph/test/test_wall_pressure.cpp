@@ -45,9 +45,9 @@ std::vector<std::vector<FrontPoint>> run_lobovsky(int per_H, double T_end,
                                                   const std::vector<std::pair<std::string, std::string>>& extra = {}) {
     const double H = 0.3, g = 9.81, rho0 = 1000;
     std::vector<std::pair<std::string, std::string>> kv = {
-        {"sph.dimensions", "2"}, {"fluid.nu", "1e-6"}, {"sph.density_diffusion", "0.1"},
-        {"sph.artificial_viscosity", "0.02"},
-        {"fluid.max_speed", std::to_string(std::sqrt(2 * g * H))},
+        {"sph.dimensions", "2"}, {"fluid.nu", "1e-6"}, {"sph.density-diffusion", "0.1"},
+        {"sph.artificial-viscosity", "0.02"},
+        {"fluid.max-speed", std::to_string(std::sqrt(2 * g * H))},
         {"time.end", std::to_string(T_end * std::sqrt(H / g))}};
     kv.insert(kv.end(), extra.begin(), extra.end());
     auto cfg = sphtest::make_config(kv);

@@ -26,7 +26,7 @@ expect "particles: rounded to whole columns of d0 = 0.0200 m: fluid 1 box x 0.00
 expect "particles: fluid 1 (fluid-box 0,0,1.228,1,0.55): water surface 0.550 m over 3,050 columns (1.220 m2); depth asked 0.550 m, made 0.540 m (27 layers); volume asked 0.6710 m3, made 0.6588 m3 (-1.82 %); largest depth difference -0.010 m"
 cp "$here/doc/tank.ini" "$here/doc/tank_gauges.csv" . || fail "copy the case"
 "$MPIEXEC" -np 1 --oversubscribe "$CMDSOLVE" --solver sph --model tank.h5 --case tank.ini --output run \
-    --sph.time.max_steps 5 >solve.out || { cat solve.out; fail "cmdsolve exit"; }
+    --sph.time.max-steps 5 >solve.out || { cat solve.out; fail "cmdsolve exit"; }
 tail -3 solve.out
 # At t = 0 the gauge in the column reads the water surface asked over the floor.
 grep -q '^0,0,column,0.61,0.51,0.55,' run/gauges.csv || { cat run/gauges.csv; fail "the column's gauge does not read 0.55 m at t = 0"; }

@@ -40,7 +40,7 @@ HazardRecorder::HazardRecorder(const CaseConfig& cfg, const Communicator& comm) 
         auto it = d.grids.find(cfg_.hazard_grid_layer);
         if (it == d.grids.end())
             throw InputError(file.string() + ": no grid layer '" + cfg_.hazard_grid_layer +
-                             "' (hazard.grid_layer); its grid layers: " + list_names(d.grids));
+                             "' (hazard.grid-layer); its grid layers: " + list_names(d.grids));
         elevation_ = std::move(it->second);
         if (elevation_.spec.size() == 0) throw InputError(file.string() + ": grid '" + elevation_.name + "' is empty");
         auto b = d.grids.find("building_height");
@@ -98,7 +98,7 @@ void HazardRecorder::sample(Simulation& sim, bool now) {
         hazard_next_ = next_after(cfg_.hazard_every);
     }
 
-    // Gauges: every probes.every, else at every snapshot (time.output_every),
+    // Gauges: every probes.every, else at every snapshot (time.output-every),
     // else at the start and the end only.
     const double ge = gauge_every();
     if (!gauges_.empty() && due(ge, gauge_next_, gauge_last_)) {
@@ -132,9 +132,9 @@ void HazardRecorder::finish(const fs::path& dir) const {
         d.meta.units = grid_meta_.units;
         d.meta.provenance = grid_meta_.provenance;
         d.meta.provenance.push_back({cfg_.hazard_grid, "sph hazard maps",
-                                     "hazard.grid_layer=" + cfg_.hazard_grid_layer +
+                                     "hazard.grid-layer=" + cfg_.hazard_grid_layer +
                                          "; hazard.every=" + std::to_string(cfg_.hazard_every) +
-                                         "; hazard.arrival_depth=" + std::to_string(cfg_.hazard_arrival_depth)});
+                                         "; hazard.arrival-depth=" + std::to_string(cfg_.hazard_arrival_depth)});
         auto& x = d.meta.extra;
         x["hazard.d0"] = std::to_string(d0_);
         x["hazard.time_first"] = std::to_string(t_first_);

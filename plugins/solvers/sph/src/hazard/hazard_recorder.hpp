@@ -90,7 +90,7 @@ public:
 
 private:
     void start(Simulation& sim);
-    // The gauge interval: probes.every, else time.output_every.
+    // The gauge interval: probes.every, else time.output-every.
     double gauge_every() const { return cfg_.probes_every > 0 ? cfg_.probes_every : cfg_.output_every; }
 
     CaseConfig cfg_;

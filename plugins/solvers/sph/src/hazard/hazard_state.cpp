@@ -171,9 +171,9 @@ void HazardRecorder::restore(const fs::path& file, const std::string& checkpoint
     std::optional<HazardMaps> maps;
     if (want_maps_) {
         if (was_text("hazard.grid_layer") != cfg_.hazard_grid_layer)
-            throw changed("hazard.grid_layer", quoted(cfg_.hazard_grid_layer), quoted(was_text("hazard.grid_layer")));
+            throw changed("hazard.grid-layer", quoted(cfg_.hazard_grid_layer), quoted(was_text("hazard.grid_layer")));
         if (was_real("hazard.arrival_depth") != cfg_.hazard_arrival_depth)
-            throw changed("hazard.arrival_depth", num(cfg_.hazard_arrival_depth), num(was_real("hazard.arrival_depth")));
+            throw changed("hazard.arrival-depth", num(cfg_.hazard_arrival_depth), num(was_real("hazard.arrival_depth")));
         h5::Handle g = h5::open_group(f, "maps", where);
         const std::string grid = "hazard.grid " + quoted(cfg_.hazard_grid) + ": grid " + quoted(elevation_.name);
         const GridSpec was_grid = get_spec(g, "grid_", where), &e = elevation_.spec;
@@ -267,7 +267,7 @@ void HazardRecorder::restore(const fs::path& file, const std::string& checkpoint
         }
         if (was_real("gauge_every") != gauge_every())
             throw changed(cfg_.probes_every > 0 ? "the gauge interval probes.every"
-                                                : "the gauge interval (probes.every = 0: time.output_every)",
+                                                : "the gauge interval (probes.every = 0: time.output-every)",
                           num(gauge_every()) + " s", num(was_real("gauge_every")) + " s");
         if (was_real("probes.radius") != cfg_.probes_radius)
             throw changed("probes.radius", num(cfg_.probes_radius), num(was_real("probes.radius")));

@@ -14,52 +14,52 @@ void CaseConfig::declare(OptionSet& s) {
     s.add("time.dt", "fixed time step, s; 0: dt = alpha d0 / c0", dt, 0.0);
     s.add("time.alpha", "Courant number in dt = alpha d0 / c0 (SPEC 10: <= 0.25)", alpha, 0.25);
     s.add("time.adaptive", "shorten dt where forces or viscosity need it (Monaghan 1992, Morris 1997); beyond the paper", adaptive, false);
-    s.add("time.dt_min", "a time step below this stops the run as a fault, s", dt_min, 1e-9);
-    s.add("time.max_steps", "stop after this many steps; 0: no limit", max_steps, std::int64_t{0});
-    s.add("time.output_every", "snapshot interval, s of simulated time; 0: first and last state only", output_every, 0.0);
-    s.add("time.checkpoint_every", "checkpoint interval, s of simulated time; 0: none", checkpoint_every, 0.0);
-    s.add("time.progress_every", "progress line interval, s of wall-clock time", progress_every, 5.0);
+    s.add("time.dt-min", "a time step below this stops the run as a fault, s", dt_min, 1e-9);
+    s.add("time.max-steps", "stop after this many steps; 0: no limit", max_steps, std::int64_t{0});
+    s.add("time.output-every", "snapshot interval, s of simulated time; 0: first and last state only", output_every, 0.0);
+    s.add("time.checkpoint-every", "checkpoint interval, s of simulated time; 0: none", checkpoint_every, 0.0);
+    s.add("time.progress-every", "progress line interval, s of wall-clock time", progress_every, 5.0);
     s.add("fluid.rho0", "reference density, kg/m^3", rho0, 1000.0);
     s.add("fluid.nu", "kinematic viscosity, m^2/s", nu, 1e-6);
-    s.add("fluid.c0", "speed of sound, m/s; 0: c0 = 10 max_speed", c0, 0.0);
-    s.add("fluid.max_speed", "expected maximum flow speed, m/s (c0 = 10 max_speed when c0 is 0)", max_speed, 0.0);
+    s.add("fluid.c0", "speed of sound, m/s; 0: c0 = 10 max-speed", c0, 0.0);
+    s.add("fluid.max-speed", "expected maximum flow speed, m/s (c0 = 10 max-speed when c0 is 0)", max_speed, 0.0);
     s.add("fluid.gamma", "Tait exponent", gamma, 7.0);
-    s.add("fluid.hydrostatic_start", "start with hydrostatic density below each fluid body's top (when gravity is not 0); a boundary particle takes that of its nearest fluid particle's body within 2h, rho0 when no fluid is that near", hydrostatic_start, true);
-    s.add("sph.h_factor", "smoothing length h = h_factor d0", h_factor, 1.2);
-    s.add("sph.xsph_epsilon", "XSPH epsilon (Monaghan 1989); 0: off", xsph_epsilon, 0.5);
-    s.add("sph.cell_factor", "neighbour cell size = cell_factor h (>= 2)", cell_factor, 2.5);
-    s.add("sph.artificial_viscosity", "Monaghan artificial viscosity alpha; 0: off", artificial_viscosity, 0.0);
-    s.add("sph.density_diffusion", "delta-SPH density diffusion delta (Molteni & Colagrossi 2009, 0.1 usual); 0: off", density_diffusion, 0.0);
-    s.add("sph.density_diffusion_hydrostatic", "with density_diffusion: diffuse only the departure from the hydrostatic density (Fourtakas et al. 2019), so that water at rest under gravity stays at rest; beyond the paper", density_diffusion_hydrostatic, false);
+    s.add("fluid.hydrostatic-start", "start with hydrostatic density below each fluid body's top (when gravity is not 0); a boundary particle takes that of its nearest fluid particle's body within 2h, rho0 when no fluid is that near", hydrostatic_start, true);
+    s.add("sph.h-factor", "smoothing length h = h-factor d0", h_factor, 1.2);
+    s.add("sph.xsph-epsilon", "XSPH epsilon (Monaghan 1989); 0: off", xsph_epsilon, 0.5);
+    s.add("sph.cell-factor", "neighbour cell size = cell-factor h (>= 2)", cell_factor, 2.5);
+    s.add("sph.artificial-viscosity", "Monaghan artificial viscosity alpha; 0: off", artificial_viscosity, 0.0);
+    s.add("sph.density-diffusion", "delta-SPH density diffusion delta (Molteni & Colagrossi 2009, 0.1 usual); 0: off", density_diffusion, 0.0);
+    s.add("sph.density-diffusion-hydrostatic", "with density-diffusion: diffuse only the departure from the hydrostatic density (Fourtakas et al. 2019), so that water at rest under gravity stays at rest; beyond the paper", density_diffusion_hydrostatic, false);
     s.add("sph.shifting", "particle shifting coefficient A, dr = -A h^2 grad C after each step (Lind et al. 2012: 0.5), tangential at the free surface; 0: off", shifting, 0.0);
-    s.add("sph.reorder_every", "reorder particles by cell every this many steps (memory locality); 0: never", reorder_every, 100);
-    s.add("sph.no_slip_beta_max", "cap on beta = 1 + d_B / d_A in the Morris et al. (1997) no-slip extrapolation (their 1.5)", no_slip_beta_max, 1.5);
-    s.add("sph.viscosity_lattice_correction", "divide nu by the Morris operator's d0-lattice sum (0.973 at h = 1.2 d0), so that the discrete viscosity equals nu; beyond the paper", viscosity_lattice_correction, false);
-    s.add("sph.viscosity_lattice_sheared", "with viscosity_lattice_correction: use the lattice sum averaged over the offsets of particle layers sliding past each other along x (0.978 at h = 1.2 d0), the lattice of a plane shear flow, instead of the aligned lattice's; beyond the paper", viscosity_lattice_sheared, false);
+    s.add("sph.reorder-every", "reorder particles by cell every this many steps (memory locality); 0: never", reorder_every, 100);
+    s.add("sph.no-slip-beta-max", "cap on beta = 1 + d_B / d_A in the Morris et al. (1997) no-slip extrapolation (their 1.5)", no_slip_beta_max, 1.5);
+    s.add("sph.viscosity-lattice-correction", "divide nu by the Morris operator's d0-lattice sum (0.973 at h = 1.2 d0), so that the discrete viscosity equals nu; beyond the paper", viscosity_lattice_correction, false);
+    s.add("sph.viscosity-lattice-sheared", "with viscosity-lattice-correction: use the lattice sum averaged over the offsets of particle layers sliding past each other along x (0.978 at h = 1.2 d0), the lattice of a plane shear flow, instead of the aligned lattice's; beyond the paper", viscosity_lattice_sheared, false);
     s.add("sph.boundary", "how boundary particles get their pressure: dynamic (Crespo et al. 2007, the paper's: their own continuity equation), mdbc (English et al. 2022: from the fluid at a ghost node mirrored through the wall along the particle file's normals; particles without a normal stay dynamic), adami (Adami et al. 2012: the fluid neighbours' pressure plus the hydrostatic difference)", boundary, "dynamic");
-    s.add("sph.boundary_no_suction", "boundary particles' density at least rho0: walls push water but never pull it", boundary_no_suction, false);
-    s.add("sph.boundary_gradient", "with mdbc: carry the ghost node's density to the boundary particle along the fluid's density gradient (English et al. 2022) instead of hydrostatically along the normal", boundary_gradient, false);
+    s.add("sph.boundary-no-suction", "boundary particles' density at least rho0: walls push water but never pull it", boundary_no_suction, false);
+    s.add("sph.boundary-gradient", "with mdbc: carry the ghost node's density to the boundary particle along the fluid's density gradient (English et al. 2022) instead of hydrostatically along the normal", boundary_gradient, false);
     s.add("sph.dimensions", "3; or 2 for a model in the x-z plane (all y equal, 2D kernel)", dimensions, 3);
     s.add("forces.gravity", "gravity, m/s^2 (x y z)", gravity, {0, 0, -9.81});
-    s.add("forces.body_force", "body force per unit mass, m/s^2 (x y z)", body_force, {0, 0, 0});
+    s.add("forces.body-force", "body force per unit mass, m/s^2 (x y z)", body_force, {0, 0, 0});
     s.add("domain.periodic", "periodic axes, any of x y z", periodic, "");
     s.add("domain.open", "open sides, any of x- x+ y- y+ z- z+: fluid leaving them is removed and counted", open, "");
     s.add("domain.min", "domain box minimum (x y z), m; default: the model's bounds, less d0/2 on periodic axes, less 10 h on others", min, {});
     s.add("domain.max", "domain box maximum (x y z), m; default: the model's bounds, plus d0/2 on periodic axes, plus 10 h on others", max, {});
     s.add_repeatable("boundary.*.velocity", "prescribed velocity of boundary group GROUP ([boundary.GROUP] velocity = vx vy vz), m/s; default 0 0 0", boundary_velocity);
-    s.add_repeatable("boundary.*.wall_point", "a point on the wall of boundary group GROUP: turns on Morris et al. (1997) no-slip extrapolation for it, m", boundary_wall_point);
-    s.add_repeatable("boundary.*.wall_normal", "the wall's normal, pointing into the fluid (with wall_point); default 0 0 1", boundary_wall_normal);
+    s.add_repeatable("boundary.*.wall-point", "a point on the wall of boundary group GROUP: turns on Morris et al. (1997) no-slip extrapolation for it, m", boundary_wall_point);
+    s.add_repeatable("boundary.*.wall-normal", "the wall's normal, pointing into the fluid (with wall-point); default 0 0 1", boundary_wall_normal);
     s.add("restart.from", "checkpoint file (checkpoint.json) to continue from; empty: start from the model", restart_from, "");
     s.add("restart.hazard", "continue: the hazard maps, gauges and forces continue from the checkpoint's (a case whose hazard or probes settings differ is an error); afresh: they start again at the restart", restart_hazard, "continue");
     s.add("probes.file", "CSV of gauges 'name,x,y' (or unnamed 'x,y'; one a line, # comments, optional header name,x,y): water depth and depth-mean velocity there go to RUN/gauges.csv; empty: none", probes_file, "");
-    s.add("probes.every", "probe interval, s of simulated time; 0: at every snapshot (time.output_every)", probes_every, 0.0);
+    s.add("probes.every", "probe interval, s of simulated time; 0: at every snapshot (time.output-every)", probes_every, 0.0);
     s.add("probes.radius", "a gauge's column: particles within this horizontal distance of its point, m; 0: d0", probes_radius, 0.0);
     s.add("hazard.grid", "CMD file (.cmd.h5) whose elevation grid the hazard maps align to (its building_height raises the ground to the roofs, its buildings get the max force); RUN/hazard.cmd.h5 gets max_depth, max_speed, arrival_time; empty: no maps", hazard_grid, "");
-    s.add("hazard.grid_layer", "the grid layer of hazard.grid the maps align to and measure depth from", hazard_grid_layer, "elevation");
+    s.add("hazard.grid-layer", "the grid layer of hazard.grid the maps align to and measure depth from", hazard_grid_layer, "elevation");
     s.add("hazard.every", "hazard sampling interval (maps, building forces), s of simulated time; 0: every step", hazard_every, 0.0);
-    s.add("hazard.arrival_depth", "arrival_time: first time a cell's depth exceeds this, m", hazard_arrival_depth, 0.0);
+    s.add("hazard.arrival-depth", "arrival_time: first time a cell's depth exceeds this, m", hazard_arrival_depth, 0.0);
     s.add("hazard.forces", "record the pressure force on every building (boundary group > 0) to RUN/building_forces.csv", hazard_forces, false);
-    s.add("parallel.rebalance_ratio", "re-balance when min/max fluid particles per rank falls below this (multi-rank runs, issue 7)", rebalance_ratio, 0.97);
+    s.add("parallel.rebalance-ratio", "re-balance when min/max fluid particles per rank falls below this (multi-rank runs, issue 7)", rebalance_ratio, 0.97);
 }
 
 namespace {
@@ -93,26 +93,26 @@ void CaseConfig::finalize() {
     if (!(end > 0)) bad("time.end", "must be > 0");
     if (dt < 0) bad("time.dt", "must be >= 0");
     if (!(alpha > 0)) bad("time.alpha", "must be > 0");
-    if (output_every < 0) bad("time.output_every", "must be >= 0");
-    if (checkpoint_every < 0) bad("time.checkpoint_every", "must be >= 0");
+    if (output_every < 0) bad("time.output-every", "must be >= 0");
+    if (checkpoint_every < 0) bad("time.checkpoint-every", "must be >= 0");
     if (!(rho0 > 0)) bad("fluid.rho0", "must be > 0");
     if (nu < 0) bad("fluid.nu", "must be >= 0");
     if (c0 < 0) bad("fluid.c0", "must be >= 0");
-    if (max_speed < 0) bad("fluid.max_speed", "must be >= 0");
-    if (!(sound_speed() > 0)) bad("fluid.c0", "give fluid.c0 or fluid.max_speed (c0 = 10 max_speed)");
+    if (max_speed < 0) bad("fluid.max-speed", "must be >= 0");
+    if (!(sound_speed() > 0)) bad("fluid.c0", "give fluid.c0 or fluid.max-speed (c0 = 10 max-speed)");
     if (!(gamma >= 1)) bad("fluid.gamma", "must be >= 1");
-    if (!(h_factor > 0)) bad("sph.h_factor", "must be > 0");
-    if (xsph_epsilon < 0 || xsph_epsilon > 1) bad("sph.xsph_epsilon", "must be in [0, 1]");
-    if (!(cell_factor >= 2)) bad("sph.cell_factor", "must be >= 2 (a cell must hold the kernel support 2h)");
-    if (artificial_viscosity < 0) bad("sph.artificial_viscosity", "must be >= 0");
-    if (density_diffusion < 0) bad("sph.density_diffusion", "must be >= 0");
+    if (!(h_factor > 0)) bad("sph.h-factor", "must be > 0");
+    if (xsph_epsilon < 0 || xsph_epsilon > 1) bad("sph.xsph-epsilon", "must be in [0, 1]");
+    if (!(cell_factor >= 2)) bad("sph.cell-factor", "must be >= 2 (a cell must hold the kernel support 2h)");
+    if (artificial_viscosity < 0) bad("sph.artificial-viscosity", "must be >= 0");
+    if (density_diffusion < 0) bad("sph.density-diffusion", "must be >= 0");
     if (shifting < 0 || shifting > 1) bad("sph.shifting", "must be in [0, 1]");
-    if (!(no_slip_beta_max >= 1)) bad("sph.no_slip_beta_max", "must be >= 1");
-    if (reorder_every < 0) bad("sph.reorder_every", "must be >= 0");
+    if (!(no_slip_beta_max >= 1)) bad("sph.no-slip-beta-max", "must be >= 1");
+    if (reorder_every < 0) bad("sph.reorder-every", "must be >= 0");
     if (dimensions != 2 && dimensions != 3) bad("sph.dimensions", "must be 2 or 3");
     parse_wall_treatment(boundary, "sph.boundary");
     if (gravity.size() != 3) bad("forces.gravity", "expected 3 numbers");
-    if (body_force.size() != 3) bad("forces.body_force", "expected 3 numbers");
+    if (body_force.size() != 3) bad("forces.body-force", "expected 3 numbers");
     if (!min.empty() && min.size() != 3) bad("domain.min", "expected 3 numbers");
     if (!max.empty() && max.size() != 3) bad("domain.max", "expected 3 numbers");
     if (!min.empty() && !max.empty())
@@ -121,11 +121,11 @@ void CaseConfig::finalize() {
     if (probes_every < 0) bad("probes.every", "must be >= 0");
     if (probes_radius < 0) bad("probes.radius", "must be >= 0");
     if (hazard_every < 0) bad("hazard.every", "must be >= 0");
-    if (hazard_arrival_depth < 0) bad("hazard.arrival_depth", "must be >= 0");
-    if (!hazard_grid.empty() && hazard_grid_layer.empty()) bad("hazard.grid_layer", "must not be empty");
+    if (hazard_arrival_depth < 0) bad("hazard.arrival-depth", "must be >= 0");
+    if (!hazard_grid.empty() && hazard_grid_layer.empty()) bad("hazard.grid-layer", "must not be empty");
     if (restart_hazard != "continue" && restart_hazard != "afresh")
         bad("restart.hazard", "must be 'continue' or 'afresh', not '" + restart_hazard + "'");
-    if (rebalance_ratio <= 0 || rebalance_ratio > 1) bad("parallel.rebalance_ratio", "must be in (0, 1]");
+    if (rebalance_ratio <= 0 || rebalance_ratio > 1) bad("parallel.rebalance-ratio", "must be in (0, 1]");
 
     is_periodic = {false, false, false};
     {
@@ -160,12 +160,12 @@ void CaseConfig::finalize() {
         groups[g].velocity = {v[0], v[1], v[2]};
     }
     for (const auto& t : boundary_wall_point) {
-        auto [g, v] = group_value("boundary.*.wall_point", t, 3);
+        auto [g, v] = group_value("boundary.*.wall-point", t, 3);
         groups[g].has_wall = true;
         groups[g].wall_point = {v[0], v[1], v[2]};
     }
     for (const auto& t : boundary_wall_normal) {
-        auto [g, v] = group_value("boundary.*.wall_normal", t, 3);
+        auto [g, v] = group_value("boundary.*.wall-normal", t, 3);
         const double n = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
         if (!(n > 0)) bad("boundary." + std::to_string(g) + ".wall_normal", "must not be 0 0 0");
         groups[g].wall_normal = {v[0] / n, v[1] / n, v[2] / n};
@@ -175,7 +175,7 @@ void CaseConfig::finalize() {
             // A normal without a point says nothing; a point with the default normal is fine.
             for (const auto& t : boundary_wall_normal)
                 if (t.rfind(std::to_string(g) + ":", 0) == 0)
-                    bad("boundary." + std::to_string(g) + ".wall_normal", "needs wall_point too");
+                    bad("boundary." + std::to_string(g) + ".wall_normal", "needs wall-point too");
         }
 }
 

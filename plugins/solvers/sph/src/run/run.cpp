@@ -116,8 +116,8 @@ int run_case(const CaseConfig& cfg, const RunPaths& paths, Report& report, const
                 if (talk) {
                     char w[256];
                     std::snprintf(w, sizeof w,
-                                  "sph: warning: max|v| = %.4g m/s at t = %.4g s exceeds fluid.max_speed = %.4g m/s, "
-                                  "so c0 = %.3g m/s is less than 10 max|v|; raise fluid.max_speed",
+                                  "sph: warning: max|v| = %.4g m/s at t = %.4g s exceeds fluid.max-speed = %.4g m/s, "
+                                  "so c0 = %.3g m/s is less than 10 max|v|; raise fluid.max-speed",
                                   sim.max_speed(), sim.time(), cfg.max_speed, sim.c0());
                     std::cout << w << std::endl;
                 }

@@ -65,7 +65,7 @@ void summarise_run(const Simulation& sim, const RunOutput& out, const HazardReco
     j["removed_fluid"] = sim.removed_fluid();
     j["removed_boundary"] = sim.removed_boundary();
     j["max_speed"] = sim.max_speed();
-    j["max_speed_exceeded"] = f.max_speed_exceeded;  // fluid.max_speed was passed at some step
+    j["max_speed_exceeded"] = f.max_speed_exceeded;  // fluid.max-speed was passed at some step
     j["wall_seconds"] = f.total_seconds;
     j["steps_per_second"] = wall > 0 ? static_cast<double>(steps) / wall : 0;
     j["fluid_particle_steps_per_second"] = pps;
