@@ -139,9 +139,8 @@ inline cmd::ShapeLayer left_wall_footprint(std::int64_t id) {
 
 // A CMD file with an elevation grid of cells d0 over the tank interior
 // (x 0 .. nx d0, one row around y = 0 for a 2D model). tank_model's top floor
-// layer is at z = -d0/2, which is where the particles writer puts the top
-// boundary layer for a ground elevation z: so elevation = -d0/2, and the
-// solid surface the water rests on is z = 0.
+// layer is at z = -d0/2, so the solid surface the water rests on is z = 0:
+// elevation 0, as the particles writer's schema 2 gives the surface.
 inline std::filesystem::path write_tank_grid(const std::filesystem::path& dir, double d0, int nx, int epsg, const cmd::ShapeLayer* buildings = nullptr) {
     cmd::Dataset d;
     d.meta.crs_epsg = epsg;
@@ -151,7 +150,7 @@ inline std::filesystem::path write_tank_grid(const std::filesystem::path& dir, d
     s.dx = s.dy = d0;
     s.nx = static_cast<std::size_t>(nx);
     s.ny = 1;
-    d.grids["elevation"] = cmd::GridLayer("elevation", s, static_cast<float>(-0.5 * d0));
+    d.grids["elevation"] = cmd::GridLayer("elevation", s, 0.0f);
     if (buildings) d.shapes["buildings"] = *buildings;
     const std::filesystem::path f = dir / "grid.cmd.h5";
     cmd::write_cmd_file(d, f);

@@ -18,6 +18,7 @@
 #include "hazard/hazard_maps.hpp"
 #include "hazard/hazard_recorder.hpp"
 #include "hazard/probes.hpp"
+#include "scheme/cubic_spline_kernel.hpp"
 #include "sph_test_util.hpp"
 
 namespace fs = std::filesystem;
@@ -51,7 +52,90 @@ struct RitterResult {
     double d0_over_H = 0;
 };
 
-RitterResult ritter_dam_break(int per_H, int L_H, int down_H) {
+// What a depth estimator recorded per cell over the run: the largest depth,
+// the first time deeper than 0.2 H, the first time deeper than 0 (NaN: never).
+struct DepthRecord {
+    std::vector<double> max_depth, arrival, first;
+    void init(std::size_t n) {
+        max_depth.assign(n, 0.0), arrival.assign(n, NAN), first.assign(n, NAN);
+    }
+};
+
+// One estimator's record against Ritter.
+RitterResult against_ritter(const DepthRecord& rec, const cmd::GridSpec& G, const char* method, int per_H, int L_H,
+                            double H, double xg, double tend, double a) {
+    const double c = std::sqrt(g * H), d0 = H / per_H;
+    RitterResult r;
+    r.d0_over_H = d0 / H;
+    // Ritter applies up to where his depth is a few particles: 0.15 H.
+    const double xi_max = (2 * c - 3 * std::sqrt(g * 0.15 * H)) * tend;
+    // Arrivals are compared where Ritter's comes by T / 1.35: a cell whose water
+    // is up to 35 % late still arrives within the run, so a cell that never
+    // arrives is a real failure, not the run having ended.
+    const double xi_arr = (2 * c - 3 * std::sqrt(g * a)) * tend / 1.35;
+    int n2 = 0, na = 0;
+    double fx = 0, fxx = 0, ft = 0, fxt = 0;
+    int nf = 0;
+    for (std::size_t i = 0; i < G.nx; ++i) {
+        const double xi = G.xc(i) - xg;
+        const double d = rec.max_depth[i];
+        const double hr = xi <= 0 ? H : (xi < 2 * c * tend ? std::pow(2 * c - xi / tend, 2) / (9 * g) : 0.0);
+        const double ta = xi > 0 ? xi / (2 * c - 3 * std::sqrt(g * a)) : 0.0;
+        const double t = rec.arrival[i], t0 = rec.first[i];
+        if (i % (per_H / 4) == 0 && std::getenv("SPH_RITTER_CELLS"))
+            std::printf("%s xi/H %6.2f: max depth %.4f m, Ritter %.4f m (%+.1f %% of H); arrival of %.2f H %.4f s, "
+                        "Ritter %.4f s; first water %.4f s, Ritter %.4f s\n",
+                        method, xi / H, d, hr, 100 * (d - hr) / H, a / H, t, ta, t0, xi > 0 ? xi / (2 * c) : 0.0);
+        if (xi < -0.5 * H && xi > -(L_H - 0.5) * H) r.behind_err = std::max(r.behind_err, std::abs(d - H) / H);
+        if (xi >= 0.5 * H && xi <= xi_max) {
+            r.depth_err = std::max(r.depth_err, std::abs(d - hr) / H);
+            r.depth_mean += (d - hr) / H;
+            ++n2;
+        }
+        if (xi >= H && xi <= xi_arr) {
+            const double e = std::isnan(t) ? 1e9 : (t - ta) / ta;
+            r.arrival_err = std::max(r.arrival_err, std::abs(e));
+            r.arrival_mean += e;
+            ++na;
+        }
+        if (xi >= H && xi <= 3 * H && !std::isnan(t0)) {
+            fx += t0, fxx += t0 * t0, ft += xi, fxt += t0 * xi;
+            ++nf;
+        }
+    }
+    r.depth_mean /= n2;
+    r.arrival_mean /= na;
+    // Least-squares slope of xi against the first-water time.
+    r.front_speed = (nf * fxt - fx * ft) / (nf * fxx - fx * fx) / c;
+    std::printf("%-16s per H %d, L = %d H, T = %.3f s: max depth vs Ritter, 0.5 H <= xi <= %.2f H: worst %.2f %% of H "
+                "(%.2f d0), mean %+.2f %% (%+.2f d0); behind the gate %.2f %%; arrival of depth > %.2f H, "
+                "H <= xi <= %.2f H: worst %.1f %%, mean %+.1f %%; first water runs at %.3f c (Ritter 2 c)\n",
+                method, per_H, L_H, tend, xi_max / H, 100 * r.depth_err, r.depth_err * per_H, 100 * r.depth_mean,
+                r.depth_mean * per_H, 100 * r.behind_err, a / H, xi_arr / H, 100 * r.arrival_err,
+                100 * r.arrival_mean, r.front_speed);
+    return r;
+}
+
+// The three depth estimators of one run (hazard_maps.hpp, DepthMethod): the
+// recorder's maps (the kernel surface, the solver's method), the fluid's
+// column volume and the highest particle's top (the method before).
+struct RitterRun {
+    RitterResult kernel, column, highest;
+};
+
+DepthRecord record_of(const cmd::sph::HazardMaps& m, const cmd::sph::HazardMaps& first) {
+    const cmd::GridLayer depth = m.max_depth(), arr = m.arrival_time(), f = first.arrival_time();
+    DepthRecord r;
+    r.init(depth.spec.nx);
+    for (std::size_t i = 0; i < depth.spec.nx; ++i) {
+        r.max_depth[i] = depth.at(i, 0);
+        r.arrival[i] = arr.is_nodata(arr.at(i, 0)) ? NAN : arr.at(i, 0);
+        r.first[i] = f.is_nodata(f.at(i, 0)) ? NAN : f.at(i, 0);
+    }
+    return r;
+}
+
+RitterRun ritter_dam_break(int per_H, int L_H, int down_H) {
     // Exploring: SPH_RITTER="per_H L_H down_H" replaces the arguments.
     if (const char* e = std::getenv("SPH_RITTER")) std::sscanf(e, "%d %d %d", &per_H, &L_H, &down_H);
     const double H = 0.2, d0 = H / per_H, c = std::sqrt(g * H);
@@ -78,70 +162,40 @@ RitterResult ritter_dam_break(int per_H, int L_H, int down_H) {
     st.d0 = d0;
     cmd::sph::Simulation sim(cfg, std::move(st));
     cmd::sph::HazardRecorder rec(cfg, cmd::sph::Communicator{});
-    rec.sample(sim);
-    // The first water (arrival depth 0), on the same cells.
+    const cmd::sph::Communicator serial;
+    // The other estimators, and each one's first water (depth > 0), on the same cells.
     const cmd::GridLayer elevation = cmd::read_cmd_file(grid).grids.at("elevation");
-    cmd::sph::HazardMaps front(
-        cmd::sph::hazard_ground(elevation, nullptr, d0, sim.state(), cmd::sph::Communicator{}, "test"), d0, 0.0);
-    front.sample(sim.state(), sim.time(), cmd::sph::Communicator{});
+    const auto ground = cmd::sph::hazard_ground(elevation, nullptr, 0.0, sim.state(), serial, "test");
+    cmd::sph::MapSettings ms;
+    ms.d0 = d0, ms.h = sim.h(), ms.dimensions = 2;
+    cmd::sph::HazardMaps kernel_first(ground, ms);
+    ms.method = cmd::sph::DepthMethod::ColumnVolume;
+    cmd::sph::HazardMaps column_first(ground, ms);
+    ms.arrival_depth = a;
+    cmd::sph::HazardMaps column(ground, ms);
+    ms.method = cmd::sph::DepthMethod::HighestParticle;
+    cmd::sph::HazardMaps highest(ground, ms);
+    ms.arrival_depth = 0;
+    cmd::sph::HazardMaps highest_first(ground, ms);
+    auto sample = [&]() {
+        rec.sample(sim);
+        for (auto* m : {&kernel_first, &column_first, &column, &highest, &highest_first})
+            m->sample(sim.state(), sim.time(), serial);
+    };
+    sample();
     while (sim.time() < cfg.end - 0.5 * sim.dt()) {
         sim.step();
-        rec.sample(sim);
-        front.sample(sim.state(), sim.time(), cmd::sph::Communicator{});
+        sample();
     }
     rec.sample(sim, true);
     const auto* m = rec.maps();
-    const cmd::GridLayer depth = m->max_depth(), arr = m->arrival_time(), first = front.arrival_time();
-    EXPECT_EQ(depth.spec.nx, static_cast<std::size_t>(s.nx));
-    RitterResult r;
-    r.d0_over_H = d0 / H;
+    EXPECT_EQ(m->spec().nx, static_cast<std::size_t>(s.nx));
+    const cmd::GridSpec& G = ground.spec;
     const double tend = sim.time();
-    // Ritter applies up to where his depth is a few particles: 0.15 H.
-    const double xi_max = (2 * c - 3 * std::sqrt(g * 0.15 * H)) * tend;
-    // Arrivals are compared where Ritter's comes by T / 1.35: a cell whose water
-    // is up to 35 % late (the looser bar) still arrives within the run, so a
-    // cell that never arrives is a real failure, not the run having ended.
-    const double xi_arr = (2 * c - 3 * std::sqrt(g * a)) * tend / 1.35;
-    int n2 = 0, na = 0;
-    double fx = 0, fxx = 0, ft = 0, fxt = 0;
-    int nf = 0;
-    for (std::size_t i = 0; i < depth.spec.nx; ++i) {
-        const double xi = depth.spec.xc(i) - xg;
-        const double d = depth.at(i, 0);
-        const double hr = xi <= 0 ? H : (xi < 2 * c * tend ? std::pow(2 * c - xi / tend, 2) / (9 * g) : 0.0);
-        const double ta = xi > 0 ? xi / (2 * c - 3 * std::sqrt(g * a)) : 0.0;
-        const double t = arr.is_nodata(arr.at(i, 0)) ? NAN : arr.at(i, 0);
-        const double t0 = first.is_nodata(first.at(i, 0)) ? NAN : first.at(i, 0);
-        if (i % (per_H / 4) == 0)
-            std::printf("xi/H %6.2f: max depth %.4f m, Ritter %.4f m (%+.1f %% of H); arrival of %.2f H %.4f s, Ritter "
-                        "%.4f s; first water %.4f s, Ritter %.4f s\n",
-                        xi / H, d, hr, 100 * (d - hr) / H, a / H, t, ta, t0, xi > 0 ? xi / (2 * c) : 0.0);
-        if (xi < -0.5 * H && xi > -(L_H - 0.5) * H) r.behind_err = std::max(r.behind_err, std::abs(d - H) / H);
-        if (xi >= 0.5 * H && xi <= xi_max) {
-            r.depth_err = std::max(r.depth_err, std::abs(d - hr) / H);
-            r.depth_mean += (d - hr) / H;
-            ++n2;
-        }
-        if (xi >= H && xi <= xi_arr) {
-            const double e = std::isnan(t) ? 1e9 : (t - ta) / ta;
-            r.arrival_err = std::max(r.arrival_err, std::abs(e));
-            r.arrival_mean += e;
-            ++na;
-        }
-        if (xi >= H && xi <= 3 * H && !std::isnan(t0)) {
-            fx += t0, fxx += t0 * t0, ft += xi, fxt += t0 * xi;
-            ++nf;
-        }
-    }
-    r.depth_mean /= n2;
-    r.arrival_mean /= na;
-    // Least-squares slope of xi against the first-water time.
-    r.front_speed = (nf * fxt - fx * ft) / (nf * fxx - fx * fx) / c;
-    std::printf("per H %d, L = %d H, T = %.3f s: max depth vs Ritter, 0.5 H <= xi <= %.2f H: worst %.2f %% of H "
-                "(%.2f d0), mean %+.2f %%; behind the gate %.2f %%; arrival of depth > %.2f H, H <= xi <= %.2f H: "
-                "worst %.1f %%, mean %+.1f %%; first water runs at %.3f c (Ritter 2 c)\n",
-                per_H, L_H, tend, xi_max / H, 100 * r.depth_err, r.depth_err * per_H, 100 * r.depth_mean,
-                100 * r.behind_err, a / H, xi_arr / H, 100 * r.arrival_err, 100 * r.arrival_mean, r.front_speed);
+    RitterRun r;
+    r.kernel = against_ritter(record_of(*m, kernel_first), G, "kernel surface", per_H, L_H, H, xg, tend, a);
+    r.column = against_ritter(record_of(column, column_first), G, "column volume", per_H, L_H, H, xg, tend, a);
+    r.highest = against_ritter(record_of(highest, highest_first), G, "highest particle", per_H, L_H, H, xg, tend, a);
     return r;
 }
 
@@ -260,7 +314,7 @@ TankRun tank_at_rest(double t_end) {
 // arrival mean within -30 .. +10 %, worst 35 %; the front slower than
 // Ritter's tip (a blunt front slowed by the bed's particles) but above 1.4 c.
 TEST(SphHazard, DamBreakMaxDepthAndArrivalAgainstRitter) {
-    const auto r = ritter_dam_break(20, 3, 6);
+    const auto r = ritter_dam_break(20, 3, 6).kernel;
     EXPECT_LT(std::abs(r.depth_mean), 1.0 * r.d0_over_H);
     EXPECT_LT(r.depth_err, 2.0 * r.d0_over_H);
     EXPECT_LT(r.behind_err, 0.01);
@@ -337,7 +391,7 @@ TEST(SphHazard, TankAtRestWallForceIsHydrostaticAndGaugesReadStillWaterDepth) {
 // (4.6 min on the shared machine). Bars: depth mean < 0.5 d0, worst < 1.5 d0;
 // arrival mean within 5 %, worst 20 %.
 TEST(SphHazardLong, DamBreakAgainstRitterFine) {
-    const auto r = ritter_dam_break(40, 4, 9);
+    const auto r = ritter_dam_break(40, 4, 9).kernel;
     EXPECT_LT(std::abs(r.depth_mean), 0.5 * r.d0_over_H);
     EXPECT_LT(r.depth_err, 1.5 * r.d0_over_H);
     EXPECT_LT(r.behind_err, 0.01);
@@ -390,7 +444,7 @@ TEST(SphHazard, GaugeFileNamedOldFormAndErrors) {
     fails("a,1,2\nb,1,north\n", "bad.csv line 2: y: 'north' is not a finite number");
     fails("a,1,2\n\na,3,4\n", "bad.csv line 3: gauge name 'a' is used twice");
     fails(",1,2\n", "bad.csv line 1: the gauge name is empty");
-    fails("# nothing\n", "bad.csv: no probe points");
+    fails("# nothing\n", "bad.csv: no gauge points");
     try {
         cmd::sph::read_probes(dir / "missing.csv");
         ADD_FAILURE();
@@ -530,15 +584,19 @@ TEST(SphHazard, SplitOverRanksGivesTheSameMapsAndForces) {
     EXPECT_GT(std::abs(f1[0]), 0.0);
 
     cmd::GridLayer elev("elevation", cmd::GridSpec{-1, -1, 0.2, 0.2, 20, 10}, -0.05f);
-    const auto ground = cmd::sph::hazard_ground(elev, nullptr, s.d0, all, serial, "test");
-    cmd::sph::HazardMaps whole(ground, s.d0, 0.2), split(ground, s.d0, 0.2);
+    const auto ground = cmd::sph::hazard_ground(elev, nullptr, 0.0, all, serial, "test");
+    cmd::sph::MapSettings ms;
+    ms.d0 = s.d0, ms.h = 1.2 * s.d0, ms.arrival_depth = 0.2;
+    cmd::sph::HazardMaps whole(ground, ms), split(ground, ms);
+    // The kernel surface: each "rank" evaluates the cells whose centre is in
+    // its part (here x < 0.6 m for the first), with its locals and ghosts.
     auto pw = whole.accumulate(all);
-    auto p0 = split.accumulate(r0);
-    cmd::sph::HazardMaps::combine(p0, split.accumulate(r1));
+    auto p0 = split.accumulate(r0, [](double x, double) { return x < 0.6; });
+    cmd::sph::HazardMaps::combine(p0, split.accumulate(r1, [](double x, double) { return x >= 0.6; }));
     whole.update(pw, 0.0);
     split.update(p0, 0.0);
     const auto a = whole.max_depth(), b = split.max_depth(), sa = whole.max_speed(), sb = split.max_speed();
-    EXPECT_EQ(a.values, b.values);
+    for (std::size_t c = 0; c < a.values.size(); ++c) EXPECT_NEAR(a.values[c], b.values[c], 1e-12) << c;
     for (std::size_t c = 0; c < sa.values.size(); ++c) EXPECT_NEAR(sa.values[c], sb.values[c], 1e-6) << c;
     EXPECT_GT(whole.wet_cells(), 0u);
     // The window: the elevation grid's cells (x0 + i dx) over the model only.

@@ -13,6 +13,7 @@
 #include "cmdhub/error.hpp"
 #include "cmdhub/particle_file.hpp"
 #include "cmdhub/report.hpp"
+#include "cmdhub/text.hpp"
 #include "run/run.hpp"
 #include "sph_test_util.hpp"
 
@@ -331,7 +332,7 @@ TEST(SphRun, RestartContinuesHazardOutputsBitForBit) {
         if (!arr.is_nodata(v)) (v < 0.05f ? before : after) += 1;
     EXPECT_GT(before, 0);
     EXPECT_GT(after, 0);
-    EXPECT_EQ(h.meta.extra.at("hazard.time_first"), "0.000000");
+    EXPECT_EQ(h.meta.extra.at("hazard.time_first"), "0");
     const auto mf = h.shapes.at("buildings").features.at(0).get_real("max_force");
     ASSERT_TRUE(mf.has_value());
     EXPECT_GT(*mf, 1000.0) << "the column presses on the left wall";
@@ -354,8 +355,13 @@ TEST(SphRun, RestartWithChangedHazardSettingsIsAnErrorNamingCheckpointAndSetting
         KV k = keys;
         for (auto& [key, value] : more) {
             auto it = std::find_if(k.begin(), k.end(), [&](const auto& e) { return e.first == key; });
-            if (it != k.end()) it->second = value;
-            else k.push_back({key, value});
+            if (value == "<not given>") {
+                if (it != k.end()) k.erase(it);
+            } else if (it != k.end()) {
+                it->second = value;
+            } else {
+                k.push_back({key, value});
+            }
         }
         k.push_back({"time.end", "0.02"});
         k.push_back({"restart.from", from});
@@ -377,10 +383,9 @@ TEST(SphRun, RestartWithChangedHazardSettingsIsAnErrorNamingCheckpointAndSetting
     fails({{"hazard.every", "0.008"}}, "hazard.every is 0.008, was 0.004");
     fails({{"hazard.arrival-depth", "0.1"}}, "hazard.arrival-depth is 0.1, was 0.05");
     fails({{"hazard.forces", "false"}}, "hazard.forces is false, was true");
-    fails({{"probes.every", "0.02"}}, "the gauge interval probes.every is 0.02 s, was 0.015 s");
-    fails({{"probes.file", ""}}, "probes.file is empty, the checkpoint has the gauges of '" +
-                                     (dir / "gauges.csv").string() + "'");
-    fails({{"hazard.grid", ""}}, "hazard.grid is empty, the checkpoint has maps of '");
+    fails({{"probes.file", "<not given>"}}, "probes.file is not given, the checkpoint has the gauges of '" +
+                                                (dir / "gauges.csv").string() + "'");
+    fails({{"hazard.grid", "<not given>"}}, "hazard.grid is not given, the checkpoint has maps of '");
     // Another gauges file: a gauge moved.
     std::ofstream(dir / "moved.csv") << "name,x,y\nreservoir,0.25,0\nfront,0.9,0\nfar,1.6,0\n";
     fails({{"probes.file", (dir / "moved.csv").string()}}, "gauge 1 is 'front' at (0.9, 0), was 'front' at (0.8, 0)");
@@ -473,4 +478,162 @@ TEST(SphRun, RestartFromCheckpointWithoutHazardStateStartsHazardAfreshWithWarnin
     std::getline(g, line);
     std::getline(g, line);
     EXPECT_GT(std::stod(line.substr(0, line.find(','))), 0.009) << line;
+}
+
+namespace {
+
+// The snapshot times of a run folder's series (snapshots.xmf's entries, as
+// the checkpoint-free report gives them): read from the particle files.
+std::vector<double> snapshot_times(const fs::path& run) {
+    std::vector<double> t;
+    for (const auto& f : cmd::snapshot_files(run)) {
+        cmd::ParticleAttributes a;
+        cmd::read_particle_file(f, &a);
+        t.push_back(a.time);
+    }
+    return t;
+}
+
+std::vector<double> csv_times(const fs::path& file, std::size_t per_sample) {
+    std::ifstream in(file);
+    std::string line;
+    std::getline(in, line);  // header
+    std::vector<double> t;
+    std::size_t k = 0;
+    while (std::getline(in, line))
+        if (k++ % per_sample == 0) t.push_back(std::stod(line.substr(0, line.find(','))));
+    return t;
+}
+
+}  // namespace
+
+// Issue 20 item 4: a restart with a new output interval schedules snapshots
+// (and gauges) by simulated time. A run to 0.05 s with snapshots every
+// 0.02 s and gauges every 0.02 s, continued to 0.1 s with both every 0.01 s,
+// writes them at 0.06, 0.07, ..., 0.1 s: not one at every step until an
+// index counted in the old interval catches up (the checkpoint stored the
+// next snapshot as index 3, due at 0.03 s with the new interval).
+TEST(SphRun, RestartWithHalvedOutputIntervalSchedulesBySimulatedTime) {
+    const fs::path dir = scratch("halved_interval");
+    const fs::path model = dam_model(dir);
+    std::ofstream(dir / "gauges.csv") << "name,x,y\nreservoir,0.25,0\nfront,0.8,0\n";
+    KV keys = dam_keys();
+    keys.push_back({"probes.file", (dir / "gauges.csv").string()});
+    run(keys, {{"time.end", "0.05"}, {"time.output-every", "0.02"}, {"probes.every", "0.02"},
+               {"time.checkpoint-every", "0.05"}},
+        model, dir / "run");
+    const std::string from = (dir / "run" / "checkpoint.json").string();
+    const cmd::Report r = run(keys, {{"time.end", "0.1"}, {"time.output-every", "0.01"}, {"probes.every", "0.01"},
+                                     {"restart.from", from}},
+                              model, dir / "run");
+    EXPECT_EQ(r.json["sph"]["hazard"]["restart"], "continued") << "a new gauge interval continues the series";
+    const double dt = r.json["sph"]["dt"].get<double>();
+    const auto t = snapshot_times(dir / "run");
+    std::string list;
+    for (double v : t) list += cmd::to_text(v, 4) + " ";
+    std::printf("snapshots at %s(dt = %.3g s)\n", list.c_str(), dt);
+    const std::vector<double> want = {0, 0.02, 0.04, 0.05, 0.06, 0.07, 0.08, 0.09, 0.1};
+    ASSERT_EQ(t.size(), want.size()) << list;
+    for (std::size_t k = 0; k < t.size(); ++k) EXPECT_NEAR(t[k], want[k], 0.51 * dt) << k;
+    // Gauges: t = 0, 0.02, 0.04, the end of the first part (0.05), then every 0.01 s from 0.06.
+    const auto g = csv_times(dir / "run" / "gauges.csv", 2);
+    std::string glist;
+    for (double v : g) glist += cmd::to_text(v, 4) + " ";
+    ASSERT_EQ(g.size(), want.size()) << glist;
+    for (std::size_t k = 0; k < g.size(); ++k) EXPECT_NEAR(g[k], want[k], 0.51 * dt) << k;
+}
+
+// Issue 20 item 3: the time series are written as they are sampled. During a
+// run (seen from the step observer) gauges.csv and building_forces.csv hold a
+// line for every sample so far; at the end they equal what the recorder
+// kept, and a restart continues them (RestartContinuesHazardOutputsBitForBit).
+TEST(SphRun, TimeSeriesAreWrittenAsSampled) {
+    const fs::path dir = scratch("series_as_sampled");
+    const fs::path model = dam_model(dir, true);
+    KV keys = hazard_keys(dir);
+    keys.push_back({"time.end", "0.065"});
+    const fs::path out = dir / "run";
+    std::size_t checks = 0;
+    auto lines = [](const fs::path& f) {
+        std::ifstream in(f);
+        std::string l;
+        std::size_t n = 0;
+        while (std::getline(in, l)) ++n;
+        return n;
+    };
+    cmd::Report r;
+    r.quiet = true;
+    cmd::sph::run_case(sphtest::make_config(keys), {model, out, ""}, r, {}, [&](const cmd::sph::Simulation& sim) {
+        if (sim.step_count() % 25 != 0) return;
+        // Gauges every 0.015 s from 0, three a sample; forces every 0.004 s, one building.
+        // (The observer runs before this step's samples.)
+        const auto gauges = static_cast<std::size_t>(std::floor((sim.time() - 0.5 * sim.dt()) / 0.015 + 1e-9)) + 1;
+        EXPECT_EQ(lines(out / "gauges.csv"), 1 + 3 * gauges) << "t = " << sim.time();
+        const double f = (sim.time() - 0.5 * sim.dt()) / 0.004;
+        const auto forces = static_cast<std::size_t>(std::floor(f + 1e-9)) + 1;
+        EXPECT_NEAR(static_cast<double>(lines(out / "building_forces.csv")), 1.0 + static_cast<double>(forces), 1.0)
+            << "t = " << sim.time();
+        ++checks;
+    });
+    EXPECT_GT(checks, 2u);
+    EXPECT_EQ(lines(out / "gauges.csv"), 1 + 3 * (5 + 1)) << "t = 0, 0.015, 0.03, 0.045, 0.06 and the end (0.065)";
+}
+
+// Schema 2 (the particles writer's): snapshots and checkpoints keep the
+// model's schema_version and the boundary particles' normals, and a restart
+// keeps them; the series says normals = true. A version-1 model (no normals)
+// stays version 1, and its hazard ground is the grid's z + d0/2.
+TEST(SphRun, SnapshotsAndCheckpointsKeepSchemaVersionAndNormals) {
+    const fs::path dir = scratch("schema");
+    const fs::path model = dam_model(dir);
+    const cmd::ParticleData m = cmd::read_particle_file(model);
+    ASSERT_TRUE(m.has_normals());
+    KV keys = dam_keys();
+    run(keys, {{"time.end", "0.02"}, {"time.checkpoint-every", "0.02"}}, model, dir / "v2");
+    const cmd::Report r = run(keys, {{"time.end", "0.04"}, {"restart.from", (dir / "v2" / "checkpoint.json").string()}},
+                              model, dir / "v2");
+    for (const auto& f : cmd::snapshot_files(dir / "v2")) {
+        cmd::ParticleAttributes a;
+        const cmd::ParticleData s = cmd::read_particle_file(f, &a);
+        EXPECT_EQ(a.schema_version, 2) << f;
+        ASSERT_TRUE(s.has_normals()) << f;
+        std::map<std::uint64_t, std::size_t> at;
+        for (std::size_t i = 0; i < m.size(); ++i) at[m.id[i]] = i;
+        for (std::size_t i = 0; i < s.size(); ++i) {
+            const std::size_t j = at.at(s.id[i]);
+            if (s.kind[i] != cmd::kBoundary) {
+                EXPECT_EQ(s.normal_x[i], 0.0);
+                continue;
+            }
+            EXPECT_EQ(s.normal_x[i], static_cast<double>(static_cast<float>(m.normal_x[j]))) << s.id[i];
+            EXPECT_EQ(s.normal_z[i], static_cast<double>(static_cast<float>(m.normal_z[j]))) << s.id[i];
+        }
+    }
+    std::ifstream xs(dir / "v2" / "snapshots.xmf");
+    std::stringstream ss;
+    ss << xs.rdbuf();
+    EXPECT_NE(ss.str().find("normal"), std::string::npos) << "the series shows the normals";
+
+    // A version-1 model: no normals, and it stays version 1.
+    cmd::ParticleData v1 = m;
+    v1.normal_x.clear(), v1.normal_y.clear(), v1.normal_z.clear();
+    cmd::ParticleAttributes a1;
+    a1.d0 = 0.05;
+    a1.schema_version = 1;
+    cmd::write_particle_file(dir / "v1.h5", v1, a1);
+    const cmd::ShapeLayer b = sphtest::left_wall_footprint(7);
+    const fs::path grid = sphtest::write_tank_grid(dir, 0.05, 40, 6676, &b);
+    const cmd::Report r1 = run(keys, {{"time.end", "0.02"}, {"time.checkpoint-every", "0.02"}, {"hazard.grid", grid.string()}},
+                               dir / "v1.h5", dir / "v1");
+    EXPECT_EQ(r1.json["sph"]["hazard"]["maps"]["ground_offset"].get<double>(), 0.025) << "d0/2 for schema 1";
+    run(keys, {{"time.end", "0.04"}, {"hazard.grid", grid.string()}, {"restart.from", (dir / "v1" / "checkpoint.json").string()}},
+        dir / "v1.h5", dir / "v1");
+    for (const auto& f : cmd::snapshot_files(dir / "v1")) {
+        cmd::ParticleAttributes a;
+        const cmd::ParticleData s = cmd::read_particle_file(f, &a);
+        EXPECT_EQ(a.schema_version, 1) << f;
+        EXPECT_FALSE(s.has_normals()) << f;
+    }
+    const cmd::Report r2 = run(keys, {{"time.end", "0.02"}, {"hazard.grid", grid.string()}}, model, dir / "v2maps");
+    EXPECT_EQ(r2.json["sph"]["hazard"]["maps"]["ground_offset"].get<double>(), 0.0) << "schema 2: the surface";
 }

@@ -2,10 +2,14 @@
 
 #include <algorithm>
 #include <cmath>
-#include <sstream>
+#include <map>
+#include <utility>
 
 #include "cmdhub/error.hpp"
 #include "cmdhub/particle_file.hpp"
+#include "cmdhub/text.hpp"
+
+#include "scheme/cubic_spline_kernel.hpp"
 
 namespace cmd::sph {
 
@@ -14,12 +18,7 @@ namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-std::string num(double v) {
-    std::ostringstream o;
-    o.precision(8);
-    o << v;
-    return o.str();
-}
+std::string num(double v) { return to_text(v, 8); }
 
 // Cell index of (x, y) in `s`, or -1 outside.
 long cell_of(const GridSpec& s, double x, double y) {
@@ -28,9 +27,17 @@ long cell_of(const GridSpec& s, double x, double y) {
     return static_cast<long>(fj) * static_cast<long>(s.nx) + static_cast<long>(fi);
 }
 
+// The cubic spline's shape (Monaghan & Lattanzio 1985) without its
+// normalisation, which the per-particle weights divide out.
+double spline_shape(double q) {
+    if (q < 1) return 1 - 1.5 * q * q + 0.75 * q * q * q;
+    if (q < 2) return 0.25 * (2 - q) * (2 - q) * (2 - q);
+    return 0;
+}
+
 }  // namespace
 
-HazardGround hazard_ground(const GridLayer& elevation, const GridLayer* building_height, double d0,
+HazardGround hazard_ground(const GridLayer& elevation, const GridLayer* building_height, double offset,
                            const ParticleSet& p, const Communicator& comm, const std::string& what) {
     double xlo = kInf, xhi = -kInf, ylo = kInf, yhi = -kInf;
     for (std::size_t i = 0; i < p.n_local; ++i) {
@@ -58,16 +65,17 @@ HazardGround hazard_ground(const GridLayer& elevation, const GridLayer* building
     w.y0 = e.y0 + static_cast<double>(j0) * e.dy;
     w.nx = i1 - i0 + 1;
     w.ny = j1 - j0 + 1;
-    return hazard_ground_window(elevation, building_height, d0, w);
+    return hazard_ground_window(elevation, building_height, offset, w);
 }
 
-HazardGround hazard_ground_window(const GridLayer& elevation, const GridLayer* building_height, double d0,
+HazardGround hazard_ground_window(const GridLayer& elevation, const GridLayer* building_height, double offset,
                                   const GridSpec& w) {
     const GridSpec& e = elevation.spec;
     const auto i0 = static_cast<std::size_t>(std::llround((w.x0 - e.x0) / e.dx));
     const auto j0 = static_cast<std::size_t>(std::llround((w.y0 - e.y0) / e.dy));
     HazardGround g;
     g.spec = w;
+    g.offset = offset;
     g.surface.assign(g.spec.size(), kNaN);
     for (std::size_t j = 0; j < g.spec.ny; ++j)
         for (std::size_t i = 0; i < g.spec.nx; ++i) {
@@ -78,13 +86,12 @@ HazardGround hazard_ground_window(const GridLayer& elevation, const GridLayer* b
                 const float h = building_height->at(i0 + i, j0 + j);
                 if (!building_height->is_nodata(h) && h > 0) top += h;
             }
-            g.surface[j * g.spec.nx + i] = top + 0.5 * d0;
+            g.surface[j * g.spec.nx + i] = top + offset;
         }
     return g;
 }
 
-HazardMaps::HazardMaps(HazardGround ground, double d0, double arrival_depth)
-    : g_(std::move(ground)), d0_(d0), arrival_depth_(arrival_depth) {
+HazardMaps::HazardMaps(HazardGround ground, const MapSettings& s) : g_(std::move(ground)), s_(s) {
     const std::size_t n = g_.spec.size();
     max_depth_.assign(n, 0.0);
     max_speed_.assign(n, 0.0);
@@ -92,22 +99,159 @@ HazardMaps::HazardMaps(HazardGround ground, double d0, double arrival_depth)
     in_model_.assign(n, 0);
 }
 
-HazardMaps::Partial HazardMaps::accumulate(const ParticleSet& p) const {
-    const std::size_t n = g_.spec.size();
+ColumnSurface kernel_surface(const ParticleSet& p, const std::vector<std::uint32_t>& candidates, double x, double y,
+                             double ground, const CubicSplineKernel& W, bool flat, double dz) {
+    const double sup = W.support(), sup2 = sup * sup;
+    struct Near {
+        double z, r2h, v;  // height, horizontal distance squared, volume
+        std::uint32_t i;
+        bool operator<(const Near& o) const { return z < o.z; }
+    };
+    std::vector<Near> near;
+    near.reserve(candidates.size());
+    double top = -kInf;
+    for (auto q : candidates) {
+        const double ex = p.x[q] - x, ey = flat ? 0.0 : p.y[q] - y, r2h = ex * ex + ey * ey;
+        if (r2h >= sup2 || p.z[q] <= ground - sup) continue;
+        near.push_back({p.z[q], r2h, p.mass[q] / p.rho[q], q});
+        if (p.kind[q] == kFluid) top = std::max(top, p.z[q]);
+    }
+    ColumnSurface s;
+    if (!(top > ground - 0.5 * sup)) return s;  // no water over the ground
+    std::sort(near.begin(), near.end());
+    // Levels up from the ground; a window of the candidates within sup in z.
+    std::size_t lo = 0;
+    double prev_z = ground, prev_c = -1, surface = ground, fw_sum = 0;
+    for (double z = ground; z <= top + sup; z += dz) {
+        while (lo < near.size() && near[lo].z <= z - sup) ++lo;
+        double c = 0, fx = 0, fy = 0, fz = 0, fw = 0;
+        for (std::size_t q = lo; q < near.size() && near[q].z < z + sup; ++q) {
+            const double ez = near[q].z - z, r2 = near[q].r2h + ez * ez;
+            if (r2 >= sup2) continue;
+            const double w = W.W(std::sqrt(r2)) * near[q].v;
+            c += w;
+            const auto i = near[q].i;
+            if (p.kind[i] == kFluid) fx += w * p.vx[i], fy += w * p.vy[i], fz += w * p.vz[i], fw += w;
+        }
+        if (c < 0.5) {
+            surface = prev_c < 0 ? ground : prev_z + (z - prev_z) * (prev_c - 0.5) / (prev_c - c);
+            break;
+        }
+        s.vx += fx, s.vy += fy, s.vz += fz, fw_sum += fw;
+        prev_z = z, prev_c = c;
+        surface = z;
+    }
+    s.depth = std::max(0.0, surface - ground);
+    s.weight = fw_sum;
+    if (fw_sum > 0) s.vx /= fw_sum, s.vy /= fw_sum, s.vz /= fw_sum;
+    return s;
+}
+
+namespace {
+
+// The kernel surface of the cells `owns` picks (hazard_maps.hpp): into
+// r.vol (depth), r.mom and r.wt (the fluid's kernel-weighted velocity below
+// the surface). Over locals and ghosts.
+void kernel_surfaces(const ParticleSet& p, const HazardGround& g, const MapSettings& s, const CellOwner& owns,
+                     HazardMaps::Partial& r) {
+    const GridSpec& G = g.spec;
+    const CubicSplineKernel W(s.h, s.dimensions);
+    const double sup = W.support();
+    const bool flat = s.dimensions == 2;  // a 2D model: distances in x-z
+    const auto di = static_cast<long>(std::ceil(sup / G.dx)), dj = flat ? 0L : static_cast<long>(std::ceil(sup / G.dy));
+    // The particles (fluid and boundary, locals and ghosts) by map cell.
+    std::vector<std::vector<std::uint32_t>> bins(G.size());
+    for (std::size_t i = 0; i < p.size(); ++i) {
+        const long c = cell_of(G, p.x[i], flat ? G.yc(0) : p.y[i]);
+        if (c >= 0) bins[static_cast<std::size_t>(c)].push_back(static_cast<std::uint32_t>(i));
+    }
+    std::vector<std::uint32_t> cand;
+    for (std::size_t j = 0; j < G.ny; ++j)
+        for (std::size_t i = 0; i < G.nx; ++i) {
+            const std::size_t k = j * G.nx + i;
+            if (!std::isfinite(g.surface[k])) continue;
+            const double xc = G.xc(i), yc = G.yc(j);
+            if (owns && !owns(xc, yc)) continue;
+            cand.clear();
+            for (long jj = static_cast<long>(j) - dj; jj <= static_cast<long>(j) + dj; ++jj) {
+                if (jj < 0 || jj >= static_cast<long>(G.ny)) continue;
+                for (long ii = static_cast<long>(i) - di; ii <= static_cast<long>(i) + di; ++ii) {
+                    if (ii < 0 || ii >= static_cast<long>(G.nx)) continue;
+                    const auto& b = bins[static_cast<std::size_t>(jj) * G.nx + static_cast<std::size_t>(ii)];
+                    cand.insert(cand.end(), b.begin(), b.end());
+                }
+            }
+            const ColumnSurface c = kernel_surface(p, cand, xc, yc, g.surface[k], W, flat, 0.25 * s.d0);
+            r.vol[k] = c.depth;
+            r.mom[2 * k] = c.vx * c.weight, r.mom[2 * k + 1] = c.vy * c.weight;
+            r.wt[k] = c.weight;
+        }
+}
+
+}  // namespace
+
+HazardMaps::Partial HazardMaps::accumulate(const ParticleSet& p, const CellOwner& owns) const {
+    const GridSpec& G = g_.spec;
+    const std::size_t n = G.size();
     Partial r;
+    r.vol.assign(n, 0.0);
+    r.mom.assign(2 * n, 0.0);
+    r.wt.assign(n, 0.0);
     r.top.assign(n, -kInf);
-    r.sums.assign(3 * n, 0.0);
     r.any.assign(n, 0.0);
     for (std::size_t i = 0; i < p.n_local; ++i) {
-        const long c = cell_of(g_.spec, p.x[i], p.y[i]);
+        const long c = cell_of(G, p.x[i], p.y[i]);
         if (c < 0) continue;
         const auto k = static_cast<std::size_t>(c);
         r.any[k] = 1.0;
+        if (p.kind[i] == kFluid) r.top[k] = std::max(r.top[k], p.z[i] + 0.5 * s_.d0);
+    }
+    if (s_.method == DepthMethod::KernelSurface) {
+        kernel_surfaces(p, g_, s_, owns, r);
+        return r;
+    }
+    // The column kernel: support 2 ell, at least the cell (so every particle
+    // reaches its own cell's centre).
+    const double ell = std::max(s_.h, 0.5 * std::max(G.dx, s_.dimensions == 2 ? 0.0 : G.dy));
+    const double reach = 2 * ell;
+    const auto di = static_cast<long>(std::ceil(reach / G.dx)), dj = s_.dimensions == 2 ? 0L : static_cast<long>(std::ceil(reach / G.dy));
+    const double area = s_.dimensions == 2 ? G.dx : G.dx * G.dy;  // a 2D model's volumes are per metre of width
+    std::vector<std::pair<std::size_t, double>> foot;
+    for (std::size_t i = 0; i < p.n_local; ++i) {
         if (p.kind[i] != kFluid) continue;
-        r.top[k] = std::max(r.top[k], p.z[i] + 0.5 * d0_);
-        r.sums[3 * k] += p.vx[i];
-        r.sums[3 * k + 1] += p.vy[i];
-        r.sums[3 * k + 2] += 1.0;
+        const long c = cell_of(G, p.x[i], p.y[i]);
+        // The open cells of the footprint: centre within reach, ground below the particle.
+        foot.clear();
+        double wsum = 0;
+        const long ci = static_cast<long>(std::floor((p.x[i] - G.x0) / G.dx));
+        const long cj = static_cast<long>(std::floor((p.y[i] - G.y0) / G.dy));
+        for (long jj = cj - dj; jj <= cj + dj; ++jj) {
+            if (jj < 0 || jj >= static_cast<long>(G.ny)) continue;
+            for (long ii = ci - di; ii <= ci + di; ++ii) {
+                if (ii < 0 || ii >= static_cast<long>(G.nx)) continue;
+                const std::size_t k = static_cast<std::size_t>(jj) * G.nx + static_cast<std::size_t>(ii);
+                if (!(g_.surface[k] <= p.z[i])) continue;  // nodata, or the particle is below its ground
+                const double ex = G.xc(static_cast<std::size_t>(ii)) - p.x[i];
+                const double ey = s_.dimensions == 2 ? 0.0 : G.yc(static_cast<std::size_t>(jj)) - p.y[i];
+                const double w = spline_shape(std::sqrt(ex * ex + ey * ey) / ell);
+                if (w <= 0) continue;
+                foot.emplace_back(k, w);
+                wsum += w;
+            }
+        }
+        if (foot.empty()) {
+            if (c < 0) continue;  // beyond the maps
+            foot.emplace_back(static_cast<std::size_t>(c), 1.0);
+            wsum = 1.0;
+        }
+        const double vol = p.mass[i] / p.rho[i] / (wsum * area);
+        for (const auto& [k, w] : foot) {
+            const double v = vol * w;
+            r.vol[k] += v;
+            r.mom[2 * k] += v * p.vx[i];
+            r.mom[2 * k + 1] += v * p.vy[i];
+            r.wt[k] += v;
+        }
     }
     return r;
 }
@@ -116,16 +260,32 @@ void HazardMaps::combine(Partial& into, const Partial& o) {
     for (std::size_t k = 0; k < into.top.size(); ++k) {
         into.top[k] = std::max(into.top[k], o.top[k]);
         into.any[k] = std::max(into.any[k], o.any[k]);
+        into.vol[k] += o.vol[k];
+        into.wt[k] += o.wt[k];
     }
-    for (std::size_t k = 0; k < into.sums.size(); ++k) into.sums[k] += o.sums[k];
+    for (std::size_t k = 0; k < into.mom.size(); ++k) into.mom[k] += o.mom[k];
 }
 
-void HazardMaps::sample(const ParticleSet& p, double t, const Communicator& comm) {
-    Partial r = accumulate(p);
+void HazardMaps::sample(const ParticleSet& p, double t, const Communicator& comm, const CellOwner& owns) {
+    Partial r = accumulate(p, owns);
     comm.max(r.top);
     comm.max(r.any);
-    comm.sum(r.sums);
+    comm.sum(r.vol);
+    comm.sum(r.mom);
+    comm.sum(r.wt);
     update(r, t);
+}
+
+std::vector<double> HazardMaps::depths(const Partial& r) const {
+    const std::size_t n = g_.spec.size();
+    std::vector<double> d(n, kNaN);
+    for (std::size_t k = 0; k < n; ++k) {
+        if (!std::isfinite(g_.surface[k])) continue;
+        d[k] = s_.method != DepthMethod::HighestParticle
+                   ? r.vol[k]
+                   : (r.top[k] > -kInf ? std::max(0.0, r.top[k] - g_.surface[k]) : 0.0);
+    }
+    return d;
 }
 
 void HazardMaps::update(const Partial& r, double t) {
@@ -133,14 +293,17 @@ void HazardMaps::update(const Partial& r, double t) {
     if (samples_ == 0)
         for (std::size_t k = 0; k < n; ++k) in_model_[k] = r.any[k] > 0 && std::isfinite(g_.surface[k]);
     ++samples_;
+    const std::vector<double> depth = depths(r);
     for (std::size_t k = 0; k < n; ++k) {
-        if (!in_model_[k] || !(r.top[k] > -kInf)) continue;
-        const double depth = r.top[k] - g_.surface[k];
-        if (!(depth > 0)) continue;
-        max_depth_[k] = std::max(max_depth_[k], depth);
-        const double cnt = r.sums[3 * k + 2];
-        if (cnt > 0) max_speed_[k] = std::max(max_speed_[k], std::hypot(r.sums[3 * k], r.sums[3 * k + 1]) / cnt);
-        if (depth > arrival_depth_ && std::isnan(arrival_[k])) arrival_[k] = t;
+        if (!in_model_[k] || !(depth[k] > 0)) continue;
+        max_depth_[k] = std::max(max_depth_[k], depth[k]);
+        if (depth[k] > s_.arrival_depth && std::isnan(arrival_[k])) arrival_[k] = t;
+        if (!(depth[k] > s_.wet_depth)) continue;
+        if (r.wt[k] > 0) max_speed_[k] = std::max(max_speed_[k], std::hypot(r.mom[2 * k], r.mom[2 * k + 1]) / r.wt[k]);
+        if (!runup_.found || g_.surface[k] > runup_.height) {
+            const std::size_t i = k % g_.spec.nx, j = k / g_.spec.nx;
+            runup_ = {true, g_.surface[k], g_.spec.xc(i), g_.spec.yc(j), t};
+        }
     }
 }
 
@@ -159,8 +322,60 @@ GridLayer HazardMaps::max_depth() const { return layer("max_depth", g_.spec, "m"
 GridLayer HazardMaps::max_speed() const { return layer("max_speed", g_.spec, "m/s", max_speed_, in_model_); }
 GridLayer HazardMaps::arrival_time() const { return layer("arrival_time", g_.spec, "s", arrival_, in_model_); }
 
+ShapeLayer HazardMaps::inundation_limit() const {
+    const GridSpec& G = g_.spec;
+    const auto nx = static_cast<long>(G.nx), ny = static_cast<long>(G.ny);
+    auto wet = [&](long i, long j) {
+        const auto k = static_cast<std::size_t>(j * nx + i);
+        return in_model_[k] && max_depth_[k] > s_.wet_depth;
+    };
+    auto dry = [&](long i, long j) {  // a cell of the model that stayed dry (not outside, not nodata)
+        if (i < 0 || j < 0 || i >= nx || j >= ny) return false;
+        const auto k = static_cast<std::size_t>(j * nx + i);
+        return in_model_[k] && !(max_depth_[k] > s_.wet_depth);
+    };
+    // Edges between grid nodes (i, j), oriented with the wet cell on the left.
+    using GridNode = std::pair<long, long>;
+    std::multimap<GridNode, GridNode> edges;
+    for (long j = 0; j < ny; ++j)
+        for (long i = 0; i < nx; ++i) {
+            if (!wet(i, j)) continue;
+            if (dry(i + 1, j)) edges.insert({{i + 1, j}, {i + 1, j + 1}});
+            if (dry(i - 1, j)) edges.insert({{i, j + 1}, {i, j}});
+            if (dry(i, j + 1)) edges.insert({{i + 1, j + 1}, {i, j + 1}});
+            if (dry(i, j - 1)) edges.insert({{i, j}, {i + 1, j}});
+        }
+    // Chain them: start where a line begins (a node with more edges leaving
+    // than arriving), then close the rings left.
+    std::map<GridNode, int> balance;
+    for (const auto& [a, b] : edges) ++balance[a], --balance[b];
+    ShapeLayer L;
+    L.name = "inundation_limit";
+    L.geometry = GeometryType::Polyline;
+    auto point = [&](const GridNode& q) {
+        return cmd::Node{G.x0 + static_cast<double>(q.first) * G.dx, G.y0 + static_cast<double>(q.second) * G.dy};
+    };
+    auto trace = [&](GridNode at) {
+        Ring line{point(at)};
+        for (auto it = edges.find(at); it != edges.end(); it = edges.find(at)) {
+            at = it->second;
+            edges.erase(it);
+            line.push_back(point(at));
+        }
+        Feature f;
+        f.cls = "inundation_limit";
+        f.parts.push_back(std::move(line));
+        L.features.push_back(std::move(f));
+    };
+    for (const auto& [q, b] : balance)
+        for (int k = 0; k < b; ++k) trace(q);
+    while (!edges.empty()) trace(edges.begin()->first);
+    return L;
+}
+
 HazardMaps::Saved HazardMaps::saved() const {
-    return {samples_, max_depth_, max_speed_, arrival_, std::vector<std::uint8_t>(in_model_.begin(), in_model_.end())};
+    return {samples_, max_depth_, max_speed_, arrival_,
+            std::vector<std::uint8_t>(in_model_.begin(), in_model_.end()), runup_};
 }
 
 void HazardMaps::restore(const Saved& s) {
@@ -173,6 +388,7 @@ void HazardMaps::restore(const Saved& s) {
     max_speed_ = s.max_speed;
     arrival_ = s.arrival;
     in_model_.assign(s.in_model.begin(), s.in_model.end());
+    runup_ = s.runup;
 }
 
 double HazardMaps::peak_depth() const {
@@ -191,7 +407,7 @@ double HazardMaps::peak_speed() const {
 
 std::size_t HazardMaps::wet_cells() const {
     std::size_t c = 0;
-    for (std::size_t k = 0; k < max_depth_.size(); ++k) c += in_model_[k] && max_depth_[k] > 0;
+    for (std::size_t k = 0; k < max_depth_.size(); ++k) c += in_model_[k] && max_depth_[k] > s_.wet_depth;
     return c;
 }
 

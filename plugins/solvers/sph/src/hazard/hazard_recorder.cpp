@@ -2,13 +2,13 @@
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
 #include <numeric>
 
 #include "cmdhub/atomic_output.hpp"
 #include "cmdhub/cmd_file.hpp"
 #include "cmdhub/error.hpp"
 #include "cmdhub/h5.hpp"
+#include "cmdhub/text.hpp"
 
 namespace fs = std::filesystem;
 
@@ -29,11 +29,41 @@ void write_text(AtomicOutput& ao, const fs::path& path, const std::string& text)
     if (!f) throw Error(path.string() + ": cannot write");
 }
 
+// Numbers in the CSVs: 10 significant digits.
+std::string n10(double v) { return to_text(v, 10); }
+
+const char* kGaugeHeader = "t,gauge,name,x,y,depth,u,v,w\n";
+const char* kForceHeader = "t,building_id,fx,fy,fz,f_horizontal\n";
+const char* kSensorHeader = "t,sensor,name,x,y,z,p_fluid,p_wall,wet\n";
+
+// The inundation limit (lines) and the maximum run-up (a point) as GeoJSON,
+// in the grid's CRS (named the way GDAL reads it).
+std::string inundation_geojson(const ShapeLayer& limit, const HazardMaps::Runup& up, int epsg) {
+    nlohmann::json fc = {{"type", "FeatureCollection"}, {"name", "inundation_limit"}};
+    if (epsg > 0) fc["crs"] = {{"type", "name"}, {"properties", {{"name", "urn:ogc:def:crs:EPSG::" + std::to_string(epsg)}}}};
+    nlohmann::json lines = nlohmann::json::array();
+    for (const auto& f : limit.features) {
+        nlohmann::json line = nlohmann::json::array();
+        for (const auto& q : f.parts.front()) line.push_back({q.x, q.y});
+        lines.push_back(line);
+    }
+    fc["features"] = nlohmann::json::array();
+    fc["features"].push_back({{"type", "Feature"},
+                              {"properties", {{"name", "inundation_limit"}}},
+                              {"geometry", {{"type", "MultiLineString"}, {"coordinates", lines}}}});
+    if (up.found)
+        fc["features"].push_back({{"type", "Feature"},
+                                  {"properties", {{"name", "max_runup"}, {"runup_height", up.height}, {"time", up.time}}},
+                                  {"geometry", {{"type", "Point"}, {"coordinates", {up.x, up.y}}}}});
+    return fc.dump(1) + "\n";
+}
+
 }  // namespace
 
-HazardRecorder::HazardRecorder(const CaseConfig& cfg, const Communicator& comm) : cfg_(cfg), comm_(comm) {
-    if (!cfg_.hazard_grid.empty()) {
-        const fs::path file = cfg_.hazard_grid;
+HazardRecorder::HazardRecorder(const CaseConfig& cfg, const Communicator& comm, int schema_version)
+    : cfg_(cfg), comm_(comm), schema_version_(schema_version) {
+    if (cfg_.hazard_grid) {
+        const fs::path file = *cfg_.hazard_grid;
         if (!fs::is_regular_file(file))
             throw InputError(file.string() + ": cannot open the hazard grid file (hazard.grid: a CMD file, .cmd.h5)");
         Dataset d = read_cmd_file(file);
@@ -51,7 +81,11 @@ HazardRecorder::HazardRecorder(const CaseConfig& cfg, const Communicator& comm) 
         grid_meta_ = d.meta;
         want_maps_ = true;
     }
-    if (!cfg_.probes_file.empty()) gauges_ = read_probes(cfg_.probes_file);
+    if (cfg_.probes_file) gauges_ = read_probes(*cfg_.probes_file);
+    if (cfg_.sensors_file) sensors_ = read_sensors(*cfg_.sensors_file);
+    hazard_clock_.every = cfg_.hazard_interval();
+    gauge_clock_.every = cfg_.gauge_interval();
+    sensor_clock_.every = cfg_.sensor_interval();
 }
 
 void HazardRecorder::start(Simulation& sim) {
@@ -59,11 +93,29 @@ void HazardRecorder::start(Simulation& sim) {
     d0_ = sim.d0();
     t_first_ = sim.time();
     if (want_maps_) {
-        HazardGround g = hazard_ground(elevation_, building_height_ ? &*building_height_ : nullptr, d0_, sim.state(),
-                                       comm_, cfg_.hazard_grid + " (hazard.grid)");
-        maps_.emplace(std::move(g), d0_, cfg_.hazard_arrival_depth);
+        // Schema 2: the grid's heights are the solid surface; schema 1: the
+        // top boundary layer, the surface half a spacing above it.
+        const double offset = schema_version_ >= 2 ? 0.0 : 0.5 * d0_;
+        HazardGround g = hazard_ground(elevation_, building_height_ ? &*building_height_ : nullptr, offset,
+                                       sim.state(), comm_, *cfg_.hazard_grid + " (hazard.grid)");
+        MapSettings s;
+        s.d0 = d0_;
+        s.h = sim.h();
+        s.dimensions = cfg_.dimensions;
+        s.arrival_depth = cfg_.hazard_arrival_depth;
+        s.wet_depth = cfg_.hazard_wet_depth.value_or(0.5 * d0_);
+        maps_.emplace(std::move(g), s);
     }
     if (cfg_.hazard_forces) forces_.emplace(building_ids(sim.state(), comm_));
+}
+
+bool HazardRecorder::due(Clock& c, double t, double dt, bool first, bool now) const {
+    if (!first && t == c.last) return false;
+    if (first || now || c.every == 0) return true;
+    if (c.every < 0) return false;
+    // A restart with another interval: the first sample of the new interval after now.
+    if (c.next < 0) c.next = static_cast<std::int64_t>(std::floor((c.last + 0.5 * dt) / c.every)) + 1;
+    return t >= static_cast<double>(c.next) * c.every - 0.5 * dt;
 }
 
 void HazardRecorder::sample(Simulation& sim, bool now) {
@@ -71,80 +123,188 @@ void HazardRecorder::sample(Simulation& sim, bool now) {
     const bool first = !started_;
     if (first) start(sim);
     const double t = sim.time(), dt = sim.dt();
-    auto due = [&](double every, std::int64_t next, double last) {
-        if (!first && t == last) return false;
-        if (first || now) return true;
-        if (every <= 0) return false;
-        return t >= static_cast<double>(next) * every - 0.5 * dt;
-    };
-    auto next_after = [&](double every) {
-        return every > 0 ? static_cast<std::int64_t>(std::floor(t / every + 0.5)) + 1 : 0;
+    auto taken = [&](Clock& c) {
+        c.last = t;
+        c.next = c.every > 0 ? static_cast<std::int64_t>(std::floor(t / c.every + 0.5)) + 1 : 0;
     };
     t_last_ = t;
 
-    // Maps and forces: every hazard.every, or every step when 0.
-    const bool hz = (maps_ || forces_) &&
-                    (cfg_.hazard_every > 0 ? due(cfg_.hazard_every, hazard_next_, hazard_last_)
-                                           : (first || t != hazard_last_));
-    if (hz) {
-        if (maps_) maps_->sample(sim.state(), t, comm_);
+    // The kernel surface and the forces look at the ghosts too: each map
+    // cell and gauge is evaluated by the rank whose part holds it.
+    bool refreshed = false;
+    auto refresh = [&] {
+        if (!refreshed) sim.refresh_neighbours();
+        refreshed = true;
+    };
+    auto neighbours = [&] {  // ghosts, where there are any
+        if (!comm_.serial() || cfg_.is_periodic[0] || cfg_.is_periodic[1] || cfg_.is_periodic[2]) refresh();
+    };
+    CellOwner owns;
+    if (!comm_.serial())
+        owns = [&sim, rank = comm_.rank()](double x, double y) { return sim.decomposition().owner(x, y, 0.0) == rank; };
+
+    // Maps and forces: every hazard.every (0 or not given: every step).
+    if ((maps_ || forces_) && due(hazard_clock_, t, dt, first, now)) {
+        if (maps_) {
+            if (maps_->settings().method == DepthMethod::KernelSurface) neighbours();
+            maps_->sample(sim.state(), t, comm_, owns);
+        }
         if (forces_) {
-            sim.refresh_neighbours();
+            refresh();
             forces_->add(t, local_building_forces(sim.state(), sim.cells(), sim.hydro().kernel, sim.support(),
                                                   forces_->ids()),
                          comm_);
+            append(force_csv_, "building_forces.csv", force_lines(forces_->times().size() - 1));
         }
-        hazard_last_ = t;
-        hazard_next_ = next_after(cfg_.hazard_every);
+        taken(hazard_clock_);
     }
 
     // Gauges: every probes.every, else at every snapshot (time.output-every),
     // else at the start and the end only.
-    const double ge = gauge_every();
-    if (!gauges_.empty() && due(ge, gauge_next_, gauge_last_)) {
-        const double radius = cfg_.probes_radius > 0 ? cfg_.probes_radius : d0_;
-        gauge_s_.push_back(sample_probes(sim.state(), gauges_, radius, d0_, comm_));
+    if (!gauges_.empty() && due(gauge_clock_, t, dt, first, now)) {
+        neighbours();
+        const double radius = cfg_.probes_radius.value_or(sim.support());
+        gauge_s_.push_back(sample_probes(sim.state(), gauges_, radius, d0_, cfg_.dimensions, comm_, owns));
         gauge_t_.push_back(t);
-        gauge_last_ = t;
-        gauge_next_ = next_after(ge);
+        append(gauge_csv_, "gauges.csv", gauge_lines(gauge_t_.size() - 1));
+        taken(gauge_clock_);
     }
+
+    // Pressure sensors: every sensors.every (0 or not given: every step).
+    if (!sensors_.empty() && due(sensor_clock_, t, dt, first, now)) {
+        sensor_s_.push_back(sample_sensors(sim.state(), sensors_, sim.hydro().kernel, cfg_.dimensions, comm_));
+        sensor_t_.push_back(t);
+        append(sensor_csv_, "pressure_sensors.csv", sensor_lines(sensor_t_.size() - 1));
+        taken(sensor_clock_);
+    }
+}
+
+std::string HazardRecorder::gauge_lines(std::size_t k) const {
+    std::string s;
+    for (std::size_t g = 0; g < gauges_.size(); ++g) {
+        const auto& v = gauge_s_[k][g];
+        s += n10(gauge_t_[k]) + "," + std::to_string(g) + "," + gauges_[g].name + "," + n10(gauges_[g].x) + "," +
+             n10(gauges_[g].y) + "," + n10(v.depth) + "," + n10(v.vx) + "," + n10(v.vy) + "," + n10(v.vz) + "\n";
+    }
+    return s;
+}
+
+std::string HazardRecorder::force_lines(std::size_t k) const {
+    std::string s;
+    const auto& ids = forces_->ids();
+    const auto& f = forces_->series()[k];
+    for (std::size_t i = 0; i < ids.size(); ++i)
+        s += n10(forces_->times()[k]) + "," + std::to_string(ids[i]) + "," + n10(f[3 * i]) + "," + n10(f[3 * i + 1]) +
+             "," + n10(f[3 * i + 2]) + "," + n10(std::hypot(f[3 * i], f[3 * i + 1])) + "\n";
+    return s;
+}
+
+std::string HazardRecorder::sensor_lines(std::size_t k) const {
+    std::string s;
+    for (std::size_t q = 0; q < sensors_.size(); ++q) {
+        const auto& v = sensor_s_[k][q];
+        const auto& p = sensors_[q];
+        s += n10(sensor_t_[k]) + "," + std::to_string(q) + "," + p.name + "," + n10(p.x) + "," + n10(p.y) + "," +
+             n10(p.z) + "," + n10(v.fluid) + "," + n10(v.wall) + "," + (v.wet ? "1" : "0") + "\n";
+    }
+    return s;
+}
+
+void HazardRecorder::append(std::unique_ptr<std::ofstream>& f, const fs::path& name, const std::string& text) {
+    if (!f) return;  // not open (other ranks, or before open_series)
+    *f << text << std::flush;
+    if (!*f) throw Error((run_dir_ / name).string() + ": cannot write");
+}
+
+void HazardRecorder::open_series(const fs::path& dir) {
+    if (comm_.rank() != 0) return;
+    run_dir_ = dir;
+    // What is there so far (a continued run's earlier lines), whole and
+    // atomically; then the files stay open for appending.
+    AtomicOutput ao;
+    std::string g, f, s;
+    if (!gauges_.empty()) {
+        g = kGaugeHeader;
+        for (std::size_t k = 0; k < gauge_t_.size(); ++k) g += gauge_lines(k);
+        write_text(ao, dir / "gauges.csv", g);
+    }
+    if (forces_) {
+        f = kForceHeader;
+        for (std::size_t k = 0; k < forces_->times().size(); ++k) f += force_lines(k);
+        write_text(ao, dir / "building_forces.csv", f);
+    }
+    if (!sensors_.empty()) {
+        s = kSensorHeader;
+        for (std::size_t k = 0; k < sensor_t_.size(); ++k) s += sensor_lines(k);
+        write_text(ao, dir / "pressure_sensors.csv", s);
+    }
+    ao.commit();
+    auto open = [&](std::unique_ptr<std::ofstream>& out, const char* name) {
+        out = std::make_unique<std::ofstream>(dir / name, std::ios::app);
+        if (!*out) throw Error((dir / name).string() + ": cannot open for appending");
+    };
+    if (!gauges_.empty()) open(gauge_csv_, "gauges.csv");
+    if (forces_) open(force_csv_, "building_forces.csv");
+    if (!sensors_.empty()) open(sensor_csv_, "pressure_sensors.csv");
 }
 
 std::vector<std::string> HazardRecorder::files() const {
     std::vector<std::string> f;
     if (maps_ || (forces_ && buildings_)) f.push_back("hazard.cmd.h5");
+    if (maps_) f.push_back("inundation_limit.geojson");
     if (!gauges_.empty()) f.push_back("gauges.csv");
     if (forces_) {
         f.push_back("building_forces.csv");
         f.push_back("building_forces_max.csv");
     }
+    if (!sensors_.empty()) f.push_back("pressure_sensors.csv");
     return f;
 }
 
-void HazardRecorder::finish(const fs::path& dir) const {
+void HazardRecorder::finish(const fs::path& dir) {
     if (comm_.rank() != 0 || !started_) return;
     AtomicOutput ao;
-    char b[512];
 
     if (maps_ || (forces_ && buildings_)) {
         Dataset d;
         d.meta.crs_epsg = grid_meta_.crs_epsg;
         d.meta.units = grid_meta_.units;
         d.meta.provenance = grid_meta_.provenance;
-        d.meta.provenance.push_back({cfg_.hazard_grid, "sph hazard maps",
+        d.meta.provenance.push_back({*cfg_.hazard_grid, "sph hazard maps",
                                      "hazard.grid-layer=" + cfg_.hazard_grid_layer +
-                                         "; hazard.every=" + std::to_string(cfg_.hazard_every) +
-                                         "; hazard.arrival-depth=" + std::to_string(cfg_.hazard_arrival_depth)});
+                                         "; hazard.every=" + to_text(cfg_.hazard_interval()) +
+                                         "; hazard.arrival-depth=" + to_text(cfg_.hazard_arrival_depth)});
         auto& x = d.meta.extra;
-        x["hazard.d0"] = std::to_string(d0_);
-        x["hazard.time_first"] = std::to_string(t_first_);
-        x["hazard.time_last"] = std::to_string(t_last_);
-        x["hazard.ground"] = std::string(cfg_.hazard_grid_layer) + (building_height_ ? " + building_height" : "") +
-                             " + d0/2 (the solid surface of the particle model)";
+        x["hazard.d0"] = to_text(d0_);
+        x["hazard.time_first"] = to_text(t_first_);
+        x["hazard.time_last"] = to_text(t_last_);
         if (maps_) {
+            const bool v1 = maps_->ground().offset != 0;
+            x["hazard.ground"] = std::string(cfg_.hazard_grid_layer) + (building_height_ ? " + building_height" : "") +
+                                 (v1 ? " + d0/2 (a particle file of schema 1: the solid surface above its top boundary layer)"
+                                     : " (a particle file of schema 2: the solid surface)");
+            x["hazard.depth"] = "the fluid's volume over each cell's open area (docs/hazard.md)";
+            x["hazard.wet_depth"] = to_text(maps_->settings().wet_depth);
             x["hazard.samples"] = std::to_string(maps_->samples());
             for (GridLayer g : {maps_->max_depth(), maps_->max_speed(), maps_->arrival_time()})
                 d.grids[g.name] = std::move(g);
+            ShapeLayer limit = maps_->inundation_limit();
+            const auto& up = maps_->max_runup();
+            if (up.found) {
+                x["hazard.max_runup"] = to_text(up.height, 10);
+                ShapeLayer R;
+                R.name = "max_runup";
+                R.geometry = GeometryType::Point;
+                Feature f;
+                f.cls = "max_runup";
+                f.parts.push_back({Node{up.x, up.y}});
+                f.attributes["runup_height"] = up.height;
+                f.attributes["time"] = up.time;
+                R.features.push_back(std::move(f));
+                d.shapes[R.name] = std::move(R);
+            }
+            write_text(ao, dir / "inundation_limit.geojson", inundation_geojson(limit, up, grid_meta_.crs_epsg));
+            if (!limit.features.empty()) d.shapes[limit.name] = std::move(limit);
         }
         if (buildings_) {
             ShapeLayer L = *buildings_;
@@ -170,40 +330,32 @@ void HazardRecorder::finish(const fs::path& dir) const {
         write_cmd_file(d, ao.add(dir / "hazard.cmd.h5"));
     }
 
-    if (!gauges_.empty()) {
-        std::string s = "t,gauge,name,x,y,depth,u,v,w\n";
-        for (std::size_t k = 0; k < gauge_t_.size(); ++k)
-            for (std::size_t g = 0; g < gauges_.size(); ++g) {
-                const auto& v = gauge_s_[k][g];
-                std::snprintf(b, sizeof b, "%.10g,%zu,%s,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g\n", gauge_t_[k], g,
-                              gauges_[g].name.c_str(), gauges_[g].x, gauges_[g].y, v.depth, v.vx, v.vy, v.vz);
-                s += b;
-            }
+    // The time series: complete files when they were not written as sampled.
+    if (!gauges_.empty() && !gauge_csv_) {
+        std::string s = kGaugeHeader;
+        for (std::size_t k = 0; k < gauge_t_.size(); ++k) s += gauge_lines(k);
         write_text(ao, dir / "gauges.csv", s);
     }
-
+    if (!sensors_.empty() && !sensor_csv_) {
+        std::string s = kSensorHeader;
+        for (std::size_t k = 0; k < sensor_t_.size(); ++k) s += sensor_lines(k);
+        write_text(ao, dir / "pressure_sensors.csv", s);
+    }
     if (forces_) {
-        const auto& ids = forces_->ids();
-        std::string s = "t,building_id,fx,fy,fz,f_horizontal\n";
-        for (std::size_t k = 0; k < forces_->times().size(); ++k) {
-            const auto& f = forces_->series()[k];
-            for (std::size_t i = 0; i < ids.size(); ++i) {
-                std::snprintf(b, sizeof b, "%.10g,%d,%.10g,%.10g,%.10g,%.10g\n", forces_->times()[k], ids[i],
-                              f[3 * i], f[3 * i + 1], f[3 * i + 2], std::hypot(f[3 * i], f[3 * i + 1]));
-                s += b;
-            }
+        if (!force_csv_) {
+            std::string s = kForceHeader;
+            for (std::size_t k = 0; k < forces_->times().size(); ++k) s += force_lines(k);
+            write_text(ao, dir / "building_forces.csv", s);
         }
-        write_text(ao, dir / "building_forces.csv", s);
+        const auto& ids = forces_->ids();
         std::vector<std::size_t> order(ids.size());
         std::iota(order.begin(), order.end(), 0);
         const auto& pk = forces_->peaks();
         std::stable_sort(order.begin(), order.end(), [&](auto a, auto c) { return pk[a].force > pk[c].force; });
         std::string m = "building_id,max_force,time,fx,fy,fz,max_uplift\n";
-        for (auto i : order) {
-            std::snprintf(b, sizeof b, "%d,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g\n", ids[i], pk[i].force, pk[i].time,
-                          pk[i].fx, pk[i].fy, pk[i].fz, pk[i].max_up);
-            m += b;
-        }
+        for (auto i : order)
+            m += std::to_string(ids[i]) + "," + n10(pk[i].force) + "," + n10(pk[i].time) + "," + n10(pk[i].fx) + "," +
+                 n10(pk[i].fy) + "," + n10(pk[i].fz) + "," + n10(pk[i].max_up) + "\n";
         write_text(ao, dir / "building_forces_max.csv", m);
     }
     ao.commit();
@@ -212,7 +364,7 @@ void HazardRecorder::finish(const fs::path& dir) const {
 nlohmann::json HazardRecorder::summary() const {
     nlohmann::json j = nlohmann::json::object();
     if (maps_) {
-        j["maps"] = {{"grid", cfg_.hazard_grid},
+        j["maps"] = {{"grid", *cfg_.hazard_grid},
                      {"layer", cfg_.hazard_grid_layer},
                      {"samples", maps_->samples()},
                      {"nx", maps_->spec().nx},
@@ -222,11 +374,16 @@ nlohmann::json HazardRecorder::summary() const {
                      {"cell", maps_->spec().dx},
                      {"model_cells", maps_->model_cells()},
                      {"wet_cells", maps_->wet_cells()},
+                     {"wet_depth", maps_->settings().wet_depth},
                      {"peak_depth", maps_->peak_depth()},
                      {"peak_speed", maps_->peak_speed()},
+                     {"ground_offset", maps_->ground().offset},
                      {"crs_epsg", grid_meta_.crs_epsg}};
+        const auto& up = maps_->max_runup();
+        if (up.found) j["maps"]["max_runup"] = {{"height", up.height}, {"x", up.x}, {"y", up.y}, {"time", up.time}};
     }
     if (!gauges_.empty()) j["gauges"] = {{"count", gauges_.size()}, {"samples", gauge_t_.size()}};
+    if (!sensors_.empty()) j["sensors"] = {{"count", sensors_.size()}, {"samples", sensor_t_.size()}};
     if (forces_) {
         nlohmann::json f = {{"buildings", forces_->ids().size()}, {"samples", forces_->times().size()}};
         const auto& pk = forces_->peaks();

@@ -12,6 +12,7 @@
 #include "cmdhub/atomic_output.hpp"
 #include "cmdhub/error.hpp"
 #include "cmdhub/h5.hpp"
+#include "cmdhub/text.hpp"
 
 namespace fs = std::filesystem;
 
@@ -20,13 +21,11 @@ namespace cmd::sph {
 namespace {
 
 constexpr const char* kStateFormat = "cmdhub sph hazard state";
-constexpr std::int64_t kStateVersion = 1;
+// 2: the ground's offset, the wet depth and the maximum run-up of the maps,
+// pressure sensors, intervals that may change; 1 (read too): before them.
+constexpr std::int64_t kStateVersion = 2;
 
-std::string num(double v) {
-    char b[32];
-    std::snprintf(b, sizeof b, "%.10g", v);
-    return b;
-}
+std::string num(double v) { return to_text(v, 10); }
 
 std::string spec_text(const GridSpec& s) {
     return std::to_string(s.nx) + " x " + std::to_string(s.ny) + " cells of " + num(s.dx) + " x " + num(s.dy) +
@@ -73,25 +72,34 @@ void HazardRecorder::save(const fs::path& file) const {
         h5::set_attr(f, "d0", d0_);
         h5::set_attr(f, "time_first", t_first_);
         h5::set_attr(f, "time_last", t_last_);
-        h5::set_attr(f, "hazard_last", hazard_last_);
-        h5::set_attr(f, "hazard_next", hazard_next_);
-        h5::set_attr(f, "gauge_last", gauge_last_);
-        h5::set_attr(f, "gauge_next", gauge_next_);
+        h5::set_attr(f, "hazard_last", hazard_clock_.last);
+        h5::set_attr(f, "hazard_next", hazard_clock_.next);
+        h5::set_attr(f, "gauge_last", gauge_clock_.last);
+        h5::set_attr(f, "gauge_next", gauge_clock_.next);
+        h5::set_attr(f, "sensor_last", sensor_clock_.last);
+        h5::set_attr(f, "sensor_next", sensor_clock_.next);
         // The settings the state was recorded with (restore() checks them).
-        h5::set_attr(f, "hazard.grid", cfg_.hazard_grid);
+        // Intervals: 0 every step, -1 at the start and the end only.
+        h5::set_attr(f, "hazard.grid", cfg_.hazard_grid.value_or(""));
         h5::set_attr(f, "hazard.grid_layer", cfg_.hazard_grid_layer);
-        h5::set_attr(f, "hazard.every", cfg_.hazard_every);
+        h5::set_attr(f, "hazard.every", cfg_.hazard_interval());
         h5::set_attr(f, "hazard.arrival_depth", cfg_.hazard_arrival_depth);
         h5::set_attr(f, "hazard.forces", std::int64_t{cfg_.hazard_forces});
-        h5::set_attr(f, "probes.file", cfg_.probes_file);
-        h5::set_attr(f, "probes.radius", cfg_.probes_radius);
-        h5::set_attr(f, "gauge_every", gauge_every());
+        h5::set_attr(f, "probes.file", cfg_.probes_file.value_or(""));
+        h5::set_attr(f, "probes.radius", cfg_.probes_radius.value_or(-1.0));  // -1: not given
+        h5::set_attr(f, "gauge_every", cfg_.gauge_interval());
+        h5::set_attr(f, "sensors.file", cfg_.sensors_file.value_or(""));
+        h5::set_attr(f, "sensor_every", cfg_.sensor_interval());
         if (maps_) {
             h5::Handle g = h5::create_group(f, "maps");
             put_spec(g, "", maps_->spec());
             put_spec(g, "grid_", elevation_.spec);
             const HazardMaps::Saved m = maps_->saved();
             h5::set_attr(g, "samples", static_cast<std::uint64_t>(m.samples));
+            h5::set_attr(g, "ground_offset", maps_->ground().offset);
+            h5::set_attr(g, "wet_depth", maps_->settings().wet_depth);
+            h5::set_attr(g, "runup_found", std::int64_t{m.runup.found});
+            h5::write(g, "runup", std::vector<double>{m.runup.height, m.runup.x, m.runup.y, m.runup.time});
             h5::write(g, "ground", maps_->ground().surface);
             h5::write(g, "max_depth", m.max_depth);
             h5::write(g, "max_speed", m.max_speed);
@@ -123,6 +131,21 @@ void HazardRecorder::save(const fs::path& file) const {
             h5::write(g, "times", gauge_t_);
             h5::write(g, "samples", samples);  // depth, vx, vy, vz per gauge per sample
         }
+        if (!sensors_.empty()) {
+            h5::Handle g = h5::create_group(f, "sensors");
+            std::vector<std::string> names;
+            std::vector<double> xyz, samples;
+            for (const auto& p : sensors_) {
+                names.push_back(p.name);
+                xyz.insert(xyz.end(), {p.x, p.y, p.z});
+            }
+            for (const auto& row : sensor_s_)
+                for (const auto& v : row) samples.insert(samples.end(), {v.fluid, v.wall, v.wet ? 1.0 : 0.0});
+            h5::write_strings(g, "names", names);
+            h5::write(g, "xyz", xyz, 3);
+            h5::write(g, "times", sensor_t_);
+            h5::write(g, "samples", samples);  // p_fluid, p_wall, wet per sensor per sample
+        }
     }  // closed before the rename
     ao.commit();
 }
@@ -138,8 +161,8 @@ void HazardRecorder::restore(const fs::path& file, const std::string& checkpoint
     if (!h5::has_attr(f, "format") || h5::get_attr_string(f, "format", where) != kStateFormat)
         throw InputError(where + ": not a cmdhub sph hazard state (named by " + checkpoint + ")");
     const auto version = h5::get_attr<std::int64_t>(f, "version", where);
-    if (version != kStateVersion)
-        throw InputError(where + ": hazard state version " + std::to_string(version) + ", this solver reads " +
+    if (version != 1 && version != kStateVersion)
+        throw InputError(where + ": hazard state version " + std::to_string(version) + ", this solver reads 1 and " +
                          std::to_string(kStateVersion));
     if (h5::get_attr<std::int64_t>(f, "started", where) == 0) return;  // nothing recorded yet
     auto mismatch = [&](const std::string& what) {
@@ -153,20 +176,26 @@ void HazardRecorder::restore(const fs::path& file, const std::string& checkpoint
     };
     auto quoted = [](const std::string& s) { return "'" + s + "'"; };
 
-    const bool had_maps = h5::exists(f, "maps"), had_gauges = h5::exists(f, "gauges");
+    const bool had_maps = h5::exists(f, "maps"), had_gauges = h5::exists(f, "gauges"),
+               had_sensors = h5::exists(f, "sensors");
     const bool had_forces = h5::get_attr<std::int64_t>(f, "hazard.forces", where) != 0;
     if (had_maps != want_maps_)
-        throw want_maps_ ? mismatch("hazard.grid is " + quoted(cfg_.hazard_grid) + ", the checkpoint has no maps")
-                         : mismatch("hazard.grid is empty, the checkpoint has maps of " +
+        throw want_maps_ ? mismatch("hazard.grid is " + quoted(*cfg_.hazard_grid) + ", the checkpoint has no maps")
+                         : mismatch("hazard.grid is not given, the checkpoint has maps of " +
                                     quoted(was_text("hazard.grid")));
     if (had_forces != cfg_.hazard_forces)
         throw changed("hazard.forces", cfg_.hazard_forces ? "true" : "false", had_forces ? "true" : "false");
     if (had_gauges != !gauges_.empty())
-        throw gauges_.empty() ? mismatch("probes.file is empty, the checkpoint has the gauges of " +
+        throw gauges_.empty() ? mismatch("probes.file is not given, the checkpoint has the gauges of " +
                                          quoted(was_text("probes.file")))
-                              : mismatch("probes.file is " + quoted(cfg_.probes_file) + ", the checkpoint has no gauges");
-    if ((want_maps_ || cfg_.hazard_forces) && was_real("hazard.every") != cfg_.hazard_every)
-        throw changed("hazard.every", num(cfg_.hazard_every), num(was_real("hazard.every")));
+                              : mismatch("probes.file is " + quoted(*cfg_.probes_file) + ", the checkpoint has no gauges");
+    if (had_sensors != !sensors_.empty())
+        throw sensors_.empty() ? mismatch("sensors.file is not given, the checkpoint has the sensors of " +
+                                          quoted(was_text("sensors.file")))
+                               : mismatch("sensors.file is " + quoted(*cfg_.sensors_file) + ", the checkpoint has no sensors");
+    auto interval_text = [](double e) { return e > 0 ? num(e) : e == 0 ? std::string("0 (every step)") : std::string("not given"); };
+    if ((want_maps_ || cfg_.hazard_forces) && was_real("hazard.every") != cfg_.hazard_interval())
+        throw changed("hazard.every", interval_text(cfg_.hazard_interval()), interval_text(was_real("hazard.every")));
 
     std::optional<HazardMaps> maps;
     if (want_maps_) {
@@ -175,7 +204,7 @@ void HazardRecorder::restore(const fs::path& file, const std::string& checkpoint
         if (was_real("hazard.arrival_depth") != cfg_.hazard_arrival_depth)
             throw changed("hazard.arrival-depth", num(cfg_.hazard_arrival_depth), num(was_real("hazard.arrival_depth")));
         h5::Handle g = h5::open_group(f, "maps", where);
-        const std::string grid = "hazard.grid " + quoted(cfg_.hazard_grid) + ": grid " + quoted(elevation_.name);
+        const std::string grid = "hazard.grid " + quoted(*cfg_.hazard_grid) + ": grid " + quoted(elevation_.name);
         const GridSpec was_grid = get_spec(g, "grid_", where), &e = elevation_.spec;
         if (!(was_grid == e))
             throw mismatch(grid + " is " + spec_text(e) + ", was " + spec_text(was_grid));
@@ -186,11 +215,19 @@ void HazardRecorder::restore(const fs::path& file, const std::string& checkpoint
                                 std::round(fi) + static_cast<double>(w.nx) <= static_cast<double>(e.nx) &&
                                 std::round(fj) + static_cast<double>(w.ny) <= static_cast<double>(e.ny);
         if (!on_lattice) throw InputError(where + ": the maps' window (" + spec_text(w) + ") is not on " + grid);
+        // Version 1 put the ground d0/2 above the grid's heights whatever the model.
+        const double offset = version >= 2 ? h5::get_attr<double>(g, "ground_offset", where)
+                                           : 0.5 * h5::get_attr<double>(f, "d0", where);
+        const double wet = version >= 2 ? h5::get_attr<double>(g, "wet_depth", where)
+                                        : 0.5 * h5::get_attr<double>(f, "d0", where);
+        const double wet_now = cfg_.hazard_wet_depth.value_or(0.5 * h5::get_attr<double>(f, "d0", where));
+        if (wet != wet_now) throw changed("hazard.wet-depth", num(wet_now), num(wet));
         HazardGround ground;
         ground.spec = w;
+        ground.offset = offset;
         ground.surface = h5::read<double>(g, "ground", where);
-        const HazardGround now = hazard_ground_window(elevation_, building_height_ ? &*building_height_ : nullptr,
-                                                      h5::get_attr<double>(f, "d0", where), w);
+        const HazardGround now =
+            hazard_ground_window(elevation_, building_height_ ? &*building_height_ : nullptr, offset, w);
         if (ground.surface.size() != now.surface.size())
             throw InputError(where + ": /maps/ground has " + std::to_string(ground.surface.size()) +
                              " values for " + spec_text(w));
@@ -204,7 +241,18 @@ void HazardRecorder::restore(const fs::path& file, const std::string& checkpoint
         m.max_speed = h5::read<double>(g, "max_speed", where);
         m.arrival = h5::read<double>(g, "arrival_time", where);
         m.in_model = h5::read<std::uint8_t>(g, "in_model", where);
-        maps.emplace(std::move(ground), h5::get_attr<double>(f, "d0", where), cfg_.hazard_arrival_depth);
+        if (version >= 2 && h5::get_attr<std::int64_t>(g, "runup_found", where) != 0) {
+            const auto r = h5::read<double>(g, "runup", where);
+            if (r.size() != 4) throw InputError(where + ": /maps/runup has " + std::to_string(r.size()) + " values, not 4");
+            m.runup = {true, r[0], r[1], r[2], r[3]};
+        }
+        MapSettings s;
+        s.d0 = h5::get_attr<double>(f, "d0", where);
+        s.h = cfg_.h_factor * s.d0;
+        s.dimensions = cfg_.dimensions;
+        s.arrival_depth = cfg_.hazard_arrival_depth;
+        s.wet_depth = wet;
+        maps.emplace(std::move(ground), s);
         try {
             maps->restore(m);
         } catch (const Error& x) {
@@ -254,7 +302,7 @@ void HazardRecorder::restore(const fs::path& file, const std::string& checkpoint
         h5::Handle g = h5::open_group(f, "gauges", where);
         const auto names = h5::read_strings(g, "names", where);
         const auto xy = h5::read<double>(g, "xy", where, 2);
-        const std::string file_is = "probes.file " + quoted(cfg_.probes_file);
+        const std::string file_is = "probes.file " + quoted(*cfg_.probes_file);
         if (names.size() != gauges_.size() || xy.size() != 2 * names.size())
             throw mismatch(file_is + " has " + std::to_string(gauges_.size()) + " gauges, the checkpoint " +
                            std::to_string(names.size()));
@@ -265,12 +313,11 @@ void HazardRecorder::restore(const fs::path& file, const std::string& checkpoint
                                ", " + num(p.y) + "), was " + quoted(names[k]) + " at (" + num(xy[2 * k]) + ", " +
                                num(xy[2 * k + 1]) + ")");
         }
-        if (was_real("gauge_every") != gauge_every())
-            throw changed(cfg_.probes_every > 0 ? "the gauge interval probes.every"
-                                                : "the gauge interval (probes.every = 0: time.output-every)",
-                          num(gauge_every()) + " s", num(was_real("gauge_every")) + " s");
-        if (was_real("probes.radius") != cfg_.probes_radius)
-            throw changed("probes.radius", num(cfg_.probes_radius), num(was_real("probes.radius")));
+        // Version 1 wrote 0 for "not given" (d0); version 2 -1.
+        const double radius_was = was_real("probes.radius"), radius_now = cfg_.probes_radius.value_or(-1.0);
+        if (radius_was != radius_now && !(version == 1 && radius_was == 0 && radius_now < 0))
+            throw changed("probes.radius", radius_now < 0 ? "not given" : num(radius_now),
+                          radius_was <= 0 ? "not given" : num(radius_was));
         gauge_t = h5::read<double>(g, "times", where);
         check_times(gauge_t, "/gauges/times");
         const auto samples = h5::read<double>(g, "samples", where);
@@ -286,19 +333,64 @@ void HazardRecorder::restore(const fs::path& file, const std::string& checkpoint
             }
     }
 
-    // Everything checked and read: take it over.
+    std::vector<double> sensor_t;
+    std::vector<std::vector<SensorSample>> sensor_s;
+    if (!sensors_.empty()) {
+        h5::Handle g = h5::open_group(f, "sensors", where);
+        const auto names = h5::read_strings(g, "names", where);
+        const auto xyz = h5::read<double>(g, "xyz", where, 3);
+        const std::string file_is = "sensors.file " + quoted(*cfg_.sensors_file);
+        if (names.size() != sensors_.size() || xyz.size() != 3 * names.size())
+            throw mismatch(file_is + " has " + std::to_string(sensors_.size()) + " sensors, the checkpoint " +
+                           std::to_string(names.size()));
+        for (std::size_t k = 0; k < names.size(); ++k) {
+            const SensorPoint& p = sensors_[k];
+            if (p.name != names[k] || p.x != xyz[3 * k] || p.y != xyz[3 * k + 1] || p.z != xyz[3 * k + 2])
+                throw mismatch(file_is + ": sensor " + std::to_string(k) + " is " + quoted(p.name) + " at (" +
+                               num(p.x) + ", " + num(p.y) + ", " + num(p.z) + "), was " + quoted(names[k]) + " at (" +
+                               num(xyz[3 * k]) + ", " + num(xyz[3 * k + 1]) + ", " + num(xyz[3 * k + 2]) + ")");
+        }
+        sensor_t = h5::read<double>(g, "times", where);
+        check_times(sensor_t, "/sensors/times");
+        const auto samples = h5::read<double>(g, "samples", where);
+        const std::size_t ns = sensors_.size();
+        if (samples.size() != sensor_t.size() * 3 * ns)
+            throw InputError(where + ": /sensors/samples has " + std::to_string(samples.size()) + " values for " +
+                             std::to_string(sensor_t.size()) + " samples of " + std::to_string(ns) + " sensors");
+        sensor_s.resize(sensor_t.size());
+        for (std::size_t k = 0; k < sensor_t.size(); ++k)
+            for (std::size_t q = 0; q < ns; ++q) {
+                const double* v = &samples[3 * (ns * k + q)];
+                sensor_s[k].push_back({v[0], v[1], v[2] != 0});
+            }
+    }
+
+    // Everything checked and read: take it over. The gauges' and sensors'
+    // intervals may have changed: then their next sample is the new
+    // interval's first after the last one (Clock::next = -1).
     started_ = true;
     d0_ = h5::get_attr<double>(f, "d0", where);
     t_first_ = was_real("time_first");
     t_last_ = was_real("time_last");
-    hazard_last_ = was_real("hazard_last");
-    gauge_last_ = was_real("gauge_last");
-    hazard_next_ = h5::get_attr<std::int64_t>(f, "hazard_next", where);
-    gauge_next_ = h5::get_attr<std::int64_t>(f, "gauge_next", where);
+    hazard_clock_.last = was_real("hazard_last");
+    hazard_clock_.next = h5::get_attr<std::int64_t>(f, "hazard_next", where);
+    auto resume = [&](Clock& c, const char* last, const char* next, const char* every, double every_v1) {
+        c.last = was_real(last);
+        const double was = version >= 2 ? was_real(every) : every_v1;
+        c.next = was == c.every ? h5::get_attr<std::int64_t>(f, next, where) : -1;
+    };
+    if (!gauges_.empty()) {
+        // Version 1: 0 meant at the start and the end only.
+        const double v1 = had_gauges ? was_real("gauge_every") : 0.0;
+        resume(gauge_clock_, "gauge_last", "gauge_next", "gauge_every", v1 > 0 ? v1 : -1.0);
+    }
+    if (!sensors_.empty()) resume(sensor_clock_, "sensor_last", "sensor_next", "sensor_every", 0.0);
     maps_ = std::move(maps);
     forces_ = std::move(forces);
     gauge_t_ = std::move(gauge_t);
     gauge_s_ = std::move(gauge_s);
+    sensor_t_ = std::move(sensor_t);
+    sensor_s_ = std::move(sensor_s);
 }
 
 }  // namespace cmd::sph

@@ -3,23 +3,45 @@
 #include <cmath>
 #include <vector>
 
+#include "hazard/probes.hpp"
+
 namespace cmd::sph {
+
+std::vector<SensorPoint> read_sensors(const std::filesystem::path& file) {
+    std::vector<SensorPoint> v;
+    for (auto& p : read_named_points(file, {"x", "y", "z"}, "sensors.file", "sensor"))
+        v.push_back({p.c[0], p.c[1], p.c[2], std::move(p.name)});
+    return v;
+}
+
+std::vector<SensorSample> sample_sensors(const ParticleSet& p, const std::vector<SensorPoint>& at,
+                                         const CubicSplineKernel& W, int dimensions, const Communicator& comm) {
+    const double r2max = W.support() * W.support();
+    const std::size_t m = at.size();
+    std::vector<double> s(4 * m, 0.0);  // per sensor: sum p W V and sum W V, fluid then boundary
+    for (std::size_t k = 0; k < m; ++k)
+        for (std::size_t i = 0; i < p.n_local; ++i) {
+            const double dx = p.x[i] - at[k].x, dy = dimensions == 2 ? 0.0 : p.y[i] - at[k].y, dz = p.z[i] - at[k].z;
+            const double r2 = dx * dx + dy * dy + dz * dz;
+            if (r2 >= r2max) continue;
+            const double wv = W.W(std::sqrt(r2)) * p.mass[i] / p.rho[i];
+            const std::size_t o = 4 * k + (p.kind[i] == kFluid ? 0 : 2);
+            s[o] += p.p[i] * wv;
+            s[o + 1] += wv;
+        }
+    comm.sum(s);
+    std::vector<SensorSample> out(m);
+    for (std::size_t k = 0; k < m; ++k) {
+        out[k].wet = s[4 * k + 1] > 0;
+        out[k].fluid = s[4 * k + 1] > 0 ? s[4 * k] / s[4 * k + 1] : 0.0;
+        out[k].wall = s[4 * k + 3] > 0 ? s[4 * k + 2] / s[4 * k + 3] : 0.0;
+    }
+    return out;
+}
 
 double sensor_pressure(const ParticleSet& p, const SensorPoint& at, const CubicSplineKernel& W,
                        const Communicator& comm) {
-    const double r2max = W.support() * W.support();
-    std::vector<double> s = {0.0, 0.0};  // sum p W V, sum W V
-    for (std::size_t i = 0; i < p.n_local; ++i) {
-        if (p.kind[i] != cmd::kFluid) continue;
-        const double dx = p.x[i] - at.x, dy = p.y[i] - at.y, dz = p.z[i] - at.z;
-        const double r2 = dx * dx + dy * dy + dz * dz;
-        if (r2 >= r2max) continue;
-        const double wv = W.W(std::sqrt(r2)) * p.mass[i] / p.rho[i];
-        s[0] += p.p[i] * wv;
-        s[1] += wv;
-    }
-    comm.sum(s);
-    return s[1] > 0 ? s[0] / s[1] : 0.0;
+    return sample_sensors(p, {at}, W, 3, comm)[0].fluid;
 }
 
 }  // namespace cmd::sph

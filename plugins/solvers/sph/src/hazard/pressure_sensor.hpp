@@ -5,6 +5,17 @@
 // over the fluid particles within the kernel support (0 where there is none).
 // The Shepard denominator corrects the kernel's truncation at the wall, so the
 // point may lie on the wall face itself.
+//
+// Users' sensors ([sensors] file, issue 16 item 7) give this fluid pressure
+// and, beside it, the same interpolation over the BOUNDARY particles within
+// the support: with sph.boundary = mdbc the wall particles carry the fluid's
+// pressure mirrored into the wall (English et al. 2022), so the two should
+// agree; with dynamic boundary particles the wall's own pressure is what
+// pushes the water back (README, "Dam break, wall pressure").
+#include <filesystem>
+#include <string>
+#include <vector>
+
 #include "scheme/cubic_spline_kernel.hpp"
 #include "parallel/communicator.hpp"
 #include "cmdhub/particle_file.hpp"
@@ -14,12 +25,26 @@ namespace cmd::sph {
 
 struct SensorPoint {
     double x, y, z;
+    std::string name = {};
 };
+
+// Reads 'name,x,y,z' lines (or unnamed 'x,y,z'; probes.hpp read_named_points).
+std::vector<SensorPoint> read_sensors(const std::filesystem::path& file);
 
 // Over the LOCAL fluid particles of every rank, combined with `comm`
 // (collective; every rank gets the result). Brute force over the particles:
 // meant for a few sensors sampled every step, not for maps.
 double sensor_pressure(const ParticleSet& p, const SensorPoint& at, const CubicSplineKernel& W,
                        const Communicator& comm = Communicator());
+
+struct SensorSample {
+    double fluid = 0;  // Pa, the fluid's pressure at the point (0: no fluid within the support)
+    double wall = 0;   // Pa, the boundary particles' there (0: none within the support)
+    bool wet = false;  // fluid within the support
+};
+// Every sensor at once (one reduction), in a 2D model (`dimensions` 2) at the
+// model's y whatever the point's y.
+std::vector<SensorSample> sample_sensors(const ParticleSet& p, const std::vector<SensorPoint>& at,
+                                         const CubicSplineKernel& W, int dimensions, const Communicator& comm);
 
 }  // namespace cmd::sph

@@ -2,25 +2,21 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cmath>
 #include <fstream>
 #include <limits>
 #include <set>
-#include <sstream>
 
 #include "cmdhub/error.hpp"
 #include "cmdhub/options.hpp"
 #include "cmdhub/particle_file.hpp"
+#include "cmdhub/text.hpp"
+
+#include "hazard/hazard_maps.hpp"
 
 namespace cmd::sph {
 
 namespace {
-
-std::string trim(const std::string& s) {
-    const auto b = s.find_first_not_of(" \t\r");
-    if (b == std::string::npos) return {};
-    const auto e = s.find_last_not_of(" \t\r");
-    return s.substr(b, e - b + 1);
-}
 
 std::vector<std::string> split_commas(const std::string& s) {
     std::vector<std::string> f;
@@ -41,10 +37,13 @@ std::string lower(std::string s) {
 
 }  // namespace
 
-std::vector<Probe> read_probes(const std::filesystem::path& file) {
+std::vector<NamedPoint> read_named_points(const std::filesystem::path& file, const std::vector<std::string>& coords,
+                                          const std::string& option, const std::string& what) {
     std::ifstream in(file);
-    if (!in) throw InputError(file.string() + ": cannot open the probe file (probes.file)");
-    std::vector<Probe> v;
+    if (!in) throw InputError(file.string() + ": cannot open the " + what + " file (" + option + ")");
+    std::string header = "name", form = "name", bare;
+    for (const auto& c : coords) header += "," + c, form += "," + c, bare += (bare.empty() ? "" : ",") + c;
+    std::vector<NamedPoint> v;
     std::set<std::string> names;
     std::string line;
     int n = 0;
@@ -53,91 +52,86 @@ std::vector<Probe> read_probes(const std::filesystem::path& file) {
         ++n;
         const auto hash = line.find('#');
         if (hash != std::string::npos) line.resize(hash);
-        if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
+        if (trim(line).empty()) continue;
         const std::string where = file.string() + " line " + std::to_string(n);
         const auto f = split_commas(line);
-        if (first && f.size() == 3 && lower(f[0]) == "name" && lower(f[1]) == "x" && lower(f[2]) == "y") {
+        if (first && f.size() == coords.size() + 1) {
+            bool is_header = lower(f[0]) == "name";
+            for (std::size_t k = 0; k < coords.size(); ++k) is_header = is_header && lower(f[k + 1]) == coords[k];
             first = false;
-            continue;  // the CSV header
+            if (is_header) continue;  // the CSV header
         }
         first = false;
-        Probe p;
+        NamedPoint p;
         try {
-            if (f.size() == 3) {
-                // name,x,y
-                if (f[0].empty()) throw InputError(where + ": the gauge name is empty");
+            if (f.size() == coords.size() + 1) {
+                if (f[0].empty()) throw InputError(where + ": the " + what + " name is empty");
                 if (f[0].find_first_of("\"'") != std::string::npos)
-                    throw InputError(where + ": gauge name '" + f[0] + "' has a quote (not allowed)");
+                    throw InputError(where + ": " + what + " name '" + f[0] + "' has a quote (not allowed)");
                 p.name = f[0];
-                p.x = parse_real(f[1], where + ": x");
-                p.y = parse_real(f[2], where + ": y");
+                for (std::size_t k = 0; k < coords.size(); ++k) p.c.push_back(parse_real(f[k + 1], where + ": " + coords[k]));
             } else {
-                std::vector<double> xy;
                 try {
-                    xy = parse_real_list(line, where);
+                    p.c = parse_real_list(line, where);
                 } catch (const Error&) {
                 }
-                if (xy.size() != 2)
-                    throw InputError(where + ": expected 'name,x,y' or 'x,y', got '" + trim(line) + "'");
-                p.x = xy[0], p.y = xy[1];
+                if (p.c.size() != coords.size())
+                    throw InputError(where + ": expected '" + form + "' or '" + bare + "', got '" + trim(line) + "'");
                 p.name = std::to_string(v.size());
             }
         } catch (const InputError&) {
             throw;
         } catch (const Error& e) {
-            throw InputError(std::string(e.what()) + " (expected 'name,x,y' or 'x,y')");
+            throw InputError(std::string(e.what()) + " (expected '" + form + "' or '" + bare + "')");
         }
-        if (!names.insert(p.name).second) throw InputError(where + ": gauge name '" + p.name + "' is used twice");
+        if (!names.insert(p.name).second) throw InputError(where + ": " + what + " name '" + p.name + "' is used twice");
         v.push_back(std::move(p));
     }
-    if (v.empty()) throw InputError(file.string() + ": no probe points");
+    if (v.empty()) throw InputError(file.string() + ": no " + what + " points");
     return v;
 }
 
-std::vector<ProbeSample> sample_probes(const ParticleSet& p, const std::vector<Probe>& at, double radius,
-                                       double d0, const Communicator& comm) {
-    constexpr double kInf = std::numeric_limits<double>::infinity();
-    const std::size_t m = at.size();
-    const double r2 = radius * radius;
-    // Round 1: each column's fluid extent, velocity sum and count.
-    std::vector<double> lo(m, kInf), hi(m, -kInf), sums(4 * m, 0.0);
-    for (std::size_t k = 0; k < m; ++k)
-        for (std::size_t i = 0; i < p.n_local; ++i) {
-            const double dx = p.x[i] - at[k].x, dy = p.y[i] - at[k].y;
-            if (dx * dx + dy * dy >= r2 || p.kind[i] != kFluid) continue;
-            lo[k] = std::min(lo[k], p.z[i]);
-            hi[k] = std::max(hi[k], p.z[i]);
-            sums[4 * k] += p.vx[i], sums[4 * k + 1] += p.vy[i], sums[4 * k + 2] += p.vz[i];
-            sums[4 * k + 3] += 1;
-        }
-    comm.min(lo);
-    comm.max(hi);
-    comm.sum(sums);
-    // Round 2: the highest boundary particle under the column's lowest fluid particle.
-    std::vector<double> zb(m, -kInf);
-    for (std::size_t k = 0; k < m; ++k) {
-        if (sums[4 * k + 3] == 0) continue;
-        for (std::size_t i = 0; i < p.n_local; ++i) {
-            const double dx = p.x[i] - at[k].x, dy = p.y[i] - at[k].y;
-            if (dx * dx + dy * dy >= r2 || p.kind[i] != kBoundary || p.z[i] >= lo[k]) continue;
-            zb[k] = std::max(zb[k], p.z[i]);
-        }
-    }
-    comm.max(zb);
-    std::vector<ProbeSample> out(m);
-    for (std::size_t k = 0; k < m; ++k) {
-        const double nf = sums[4 * k + 3];
-        if (nf == 0) continue;
-        const double ground = zb[k] > -kInf ? zb[k] + 0.5 * d0 : lo[k] - 0.5 * d0;
-        ProbeSample& s = out[k];
-        s.depth = hi[k] + 0.5 * d0 - ground;
-        s.vx = sums[4 * k] / nf, s.vy = sums[4 * k + 1] / nf, s.vz = sums[4 * k + 2] / nf;
-    }
-    return out;
+std::vector<Probe> read_probes(const std::filesystem::path& file) {
+    std::vector<Probe> v;
+    for (auto& p : read_named_points(file, {"x", "y"}, "probes.file", "gauge")) v.push_back({p.c[0], p.c[1], std::move(p.name)});
+    return v;
 }
 
-ProbeSample sample_probe(const ParticleSet& p, const Probe& at, double radius, double d0) {
-    return sample_probes(p, {at}, radius, d0, Communicator{})[0];
+std::vector<ProbeSample> sample_probes(const ParticleSet& p, const std::vector<Probe>& at, double radius, double d0,
+                                       int dimensions, const Communicator& comm,
+                                       const std::function<bool(double, double)>& owns) {
+    const std::size_t m = at.size();
+    const bool flat = dimensions == 2;
+    const CubicSplineKernel W(0.5 * radius, flat ? 2 : 3);
+    const double r2 = radius * radius;
+    std::vector<double> out(5 * m, 0.0);  // depth, vx, vy, vz, wet per gauge
+    std::vector<std::uint32_t> cand;
+    for (std::size_t k = 0; k < m; ++k) {
+        if (owns && !owns(at[k].x, at[k].y)) continue;
+        cand.clear();
+        double lo = std::numeric_limits<double>::infinity();
+        for (std::size_t i = 0; i < p.size(); ++i) {
+            const double dx = p.x[i] - at[k].x, dy = flat ? 0.0 : p.y[i] - at[k].y;
+            if (dx * dx + dy * dy >= r2) continue;
+            cand.push_back(static_cast<std::uint32_t>(i));
+            if (p.kind[i] == kFluid) lo = std::min(lo, p.z[i]);
+        }
+        if (!std::isfinite(lo)) continue;  // no fluid over the point
+        double zb = -std::numeric_limits<double>::infinity();
+        for (auto i : cand)
+            if (p.kind[i] == kBoundary && p.z[i] < lo) zb = std::max(zb, p.z[i]);
+        const double ground = std::isfinite(zb) ? zb + 0.5 * d0 : lo - 0.5 * d0;
+        const ColumnSurface s = kernel_surface(p, cand, at[k].x, at[k].y, ground, W, flat, 0.25 * d0);
+        out[5 * k] = s.depth, out[5 * k + 1] = s.vx, out[5 * k + 2] = s.vy, out[5 * k + 3] = s.vz;
+    }
+    comm.sum(out);
+    std::vector<ProbeSample> r(m);
+    for (std::size_t k = 0; k < m; ++k) r[k] = {out[5 * k], out[5 * k + 1], out[5 * k + 2], out[5 * k + 3]};
+    return r;
+}
+
+ProbeSample sample_probe(const ParticleSet& p, const Probe& at, double radius, double d0, int dimensions) {
+    return sample_probes(p, {at}, radius, d0, dimensions, Communicator{})[0];
 }
 
 }  // namespace cmd::sph

@@ -11,18 +11,18 @@ namespace cmd::sph {
 
 void CaseConfig::declare(OptionSet& s) {
     s.add("time.end", "simulated time to run to, s", end, 1.0);
-    s.add("time.dt", "fixed time step, s; 0: dt = alpha d0 / c0", dt, 0.0);
+    s.add("time.dt", "fixed time step, s; not given: dt = alpha d0 / c0", fixed_dt);
     s.add("time.alpha", "Courant number in dt = alpha d0 / c0 (SPEC 10: <= 0.25)", alpha, 0.25);
     s.add("time.adaptive", "shorten dt where forces or viscosity need it (Monaghan 1992, Morris 1997); beyond the paper", adaptive, false);
     s.add("time.dt-min", "a time step below this stops the run as a fault, s", dt_min, 1e-9);
-    s.add("time.max-steps", "stop after this many steps; 0: no limit", max_steps, std::int64_t{0});
-    s.add("time.output-every", "snapshot interval, s of simulated time; 0: first and last state only", output_every, 0.0);
-    s.add("time.checkpoint-every", "checkpoint interval, s of simulated time; 0: none", checkpoint_every, 0.0);
-    s.add("time.progress-every", "progress line interval, s of wall-clock time", progress_every, 5.0);
+    s.add("time.max-steps", "stop after this many steps; not given: no limit", max_steps);
+    s.add("time.output-every", "snapshot interval, s of simulated time (a restart may change it: snapshots follow the simulated time); not given: first and last state only", output_every);
+    s.add("time.checkpoint-every", "checkpoint interval, s of simulated time; not given: none", checkpoint_every);
+    s.add("time.progress-every", "progress line interval when the output is not a terminal (on a terminal: a bar with the time left), s of wall-clock time", progress_every, 5.0);
     s.add("fluid.rho0", "reference density, kg/m^3", rho0, 1000.0);
     s.add("fluid.nu", "kinematic viscosity, m^2/s", nu, 1e-6);
-    s.add("fluid.c0", "speed of sound, m/s; 0: c0 = 10 max-speed", c0, 0.0);
-    s.add("fluid.max-speed", "expected maximum flow speed, m/s (c0 = 10 max-speed when c0 is 0)", max_speed, 0.0);
+    s.add("fluid.c0", "speed of sound, m/s; not given: c0 = 10 max-speed", c0);
+    s.add("fluid.max-speed", "expected maximum flow speed, m/s (c0 = 10 max-speed when fluid.c0 is not given)", max_speed);
     s.add("fluid.gamma", "Tait exponent", gamma, 7.0);
     s.add("fluid.hydrostatic-start", "start with hydrostatic density below each fluid body's top (when gravity is not 0); a boundary particle takes that of its nearest fluid particle's body within 2h, rho0 when no fluid is that near", hydrostatic_start, true);
     s.add("sph.h-factor", "smoothing length h = h-factor d0", h_factor, 1.2);
@@ -44,21 +44,24 @@ void CaseConfig::declare(OptionSet& s) {
     s.add("forces.body-force", "body force per unit mass, m/s^2 (x y z)", body_force, {0, 0, 0});
     s.add("domain.periodic", "periodic axes, any of x y z", periodic, "");
     s.add("domain.open", "open sides, any of x- x+ y- y+ z- z+: fluid leaving them is removed and counted", open, "");
-    s.add("domain.min", "domain box minimum (x y z), m; default: the model's bounds, less d0/2 on periodic axes, less 10 h on others", min, {});
-    s.add("domain.max", "domain box maximum (x y z), m; default: the model's bounds, plus d0/2 on periodic axes, plus 10 h on others", max, {});
+    s.add("domain.min", "domain box minimum (x y z), m; not given: the model's bounds, less d0/2 on periodic axes, less 10 h on others", domain_min);
+    s.add("domain.max", "domain box maximum (x y z), m; not given: the model's bounds, plus d0/2 on periodic axes, plus 10 h on others", domain_max);
     s.add_repeatable("boundary.*.velocity", "prescribed velocity of boundary group GROUP ([boundary.GROUP] velocity = vx vy vz), m/s; default 0 0 0", boundary_velocity);
     s.add_repeatable("boundary.*.wall-point", "a point on the wall of boundary group GROUP: turns on Morris et al. (1997) no-slip extrapolation for it, m", boundary_wall_point);
     s.add_repeatable("boundary.*.wall-normal", "the wall's normal, pointing into the fluid (with wall-point); default 0 0 1", boundary_wall_normal);
-    s.add("restart.from", "checkpoint file (checkpoint.json) to continue from; empty: start from the model", restart_from, "");
+    s.add("restart.from", "checkpoint file (checkpoint.json) to continue from; not given: start from the model", restart_from);
     s.add("restart.hazard", "continue: the hazard maps, gauges and forces continue from the checkpoint's (a case whose hazard or probes settings differ is an error); afresh: they start again at the restart", restart_hazard, "continue");
-    s.add("probes.file", "CSV of gauges 'name,x,y' (or unnamed 'x,y'; one a line, # comments, optional header name,x,y): water depth and depth-mean velocity there go to RUN/gauges.csv; empty: none", probes_file, "");
-    s.add("probes.every", "probe interval, s of simulated time; 0: at every snapshot (time.output-every)", probes_every, 0.0);
-    s.add("probes.radius", "a gauge's column: particles within this horizontal distance of its point, m; 0: d0", probes_radius, 0.0);
-    s.add("hazard.grid", "CMD file (.cmd.h5) whose elevation grid the hazard maps align to (its building_height raises the ground to the roofs, its buildings get the max force); RUN/hazard.cmd.h5 gets max_depth, max_speed, arrival_time; empty: no maps", hazard_grid, "");
+    s.add("probes.file", "CSV of gauges 'name,x,y' (or unnamed 'x,y'; one a line, # comments, optional header name,x,y): water depth and depth-mean velocity there go to RUN/gauges.csv, a line per gauge as sampled; not given: none", probes_file);
+    s.add("probes.every", "gauge interval, s of simulated time; 0: every step; not given: at every snapshot (time.output-every), else at the start and the end", probes_every);
+    s.add("probes.radius", "a gauge's column: particles within this horizontal distance of its point, m; not given: d0", probes_radius);
+    s.add("hazard.grid", "CMD file (.cmd.h5) whose elevation grid the hazard maps align to (its building_height raises the ground to the roofs, its buildings get the max force); RUN/hazard.cmd.h5 gets max_depth, max_speed, arrival_time, max_runup; not given: no maps", hazard_grid);
     s.add("hazard.grid-layer", "the grid layer of hazard.grid the maps align to and measure depth from", hazard_grid_layer, "elevation");
-    s.add("hazard.every", "hazard sampling interval (maps, building forces), s of simulated time; 0: every step", hazard_every, 0.0);
+    s.add("hazard.every", "hazard sampling interval (maps, building forces), s of simulated time; 0 or not given: every step", hazard_every);
     s.add("hazard.arrival-depth", "arrival_time: first time a cell's depth exceeds this, m", hazard_arrival_depth, 0.0);
+    s.add("hazard.wet-depth", "a map cell is wet when deeper than this, m: max_speed, the maximum run-up and the inundation limit are taken where wet; not given: d0/2 (half a particle layer, the least water the particles resolve)", hazard_wet_depth);
     s.add("hazard.forces", "record the pressure force on every building (boundary group > 0) to RUN/building_forces.csv", hazard_forces, false);
+    s.add("sensors.file", "CSV of pressure sensors 'name,x,y,z' (on walls, on building faces; one a line, # comments, optional header name,x,y,z): the fluid's pressure there and the nearest boundary particles' go to RUN/pressure_sensors.csv, a line per sample; not given: none", sensors_file);
+    s.add("sensors.every", "pressure sensor interval, s of simulated time; 0 or not given: every step", sensors_every);
     s.add("parallel.rebalance-ratio", "re-balance when min/max fluid particles per rank falls below this (multi-rank runs, issue 7)", rebalance_ratio, 0.97);
 }
 
@@ -90,16 +93,26 @@ std::pair<std::int32_t, std::vector<double>> group_value(const std::string& key,
 }  // namespace
 
 void CaseConfig::finalize() {
+    auto positive = [](const auto& v, const char* key) {
+        if (v && !(*v > 0)) bad(key, "must be > 0");
+    };
+    auto not_negative = [](const auto& v, const char* key) {
+        if (v && !(*v >= 0)) bad(key, "must be >= 0");
+    };
+    auto not_empty = [](const std::optional<std::string>& v, const char* key) {
+        if (v && v->empty()) bad(key, "is empty (leave it out for none)");
+    };
     if (!(end > 0)) bad("time.end", "must be > 0");
-    if (dt < 0) bad("time.dt", "must be >= 0");
+    positive(fixed_dt, "time.dt");
     if (!(alpha > 0)) bad("time.alpha", "must be > 0");
-    if (output_every < 0) bad("time.output-every", "must be >= 0");
-    if (checkpoint_every < 0) bad("time.checkpoint-every", "must be >= 0");
+    positive(output_every, "time.output-every");
+    positive(checkpoint_every, "time.checkpoint-every");
+    not_negative(max_steps, "time.max-steps");
     if (!(rho0 > 0)) bad("fluid.rho0", "must be > 0");
     if (nu < 0) bad("fluid.nu", "must be >= 0");
-    if (c0 < 0) bad("fluid.c0", "must be >= 0");
-    if (max_speed < 0) bad("fluid.max-speed", "must be >= 0");
-    if (!(sound_speed() > 0)) bad("fluid.c0", "give fluid.c0 or fluid.max-speed (c0 = 10 max-speed)");
+    positive(c0, "fluid.c0");
+    positive(max_speed, "fluid.max-speed");
+    if (!c0 && !max_speed) bad("fluid.c0", "give fluid.c0 or fluid.max-speed (c0 = 10 max-speed)");
     if (!(gamma >= 1)) bad("fluid.gamma", "must be >= 1");
     if (!(h_factor > 0)) bad("sph.h-factor", "must be > 0");
     if (xsph_epsilon < 0 || xsph_epsilon > 1) bad("sph.xsph-epsilon", "must be in [0, 1]");
@@ -113,19 +126,28 @@ void CaseConfig::finalize() {
     parse_wall_treatment(boundary, "sph.boundary");
     if (gravity.size() != 3) bad("forces.gravity", "expected 3 numbers");
     if (body_force.size() != 3) bad("forces.body-force", "expected 3 numbers");
-    if (!min.empty() && min.size() != 3) bad("domain.min", "expected 3 numbers");
-    if (!max.empty() && max.size() != 3) bad("domain.max", "expected 3 numbers");
-    if (!min.empty() && !max.empty())
+    if (domain_min && domain_min->size() != 3) bad("domain.min", "expected 3 numbers");
+    if (domain_max && domain_max->size() != 3) bad("domain.max", "expected 3 numbers");
+    if (domain_min && domain_max)
         for (int a = 0; a < 3; ++a)
-            if (!(max[a] > min[a])) bad("domain.max", "must be greater than domain.min on every axis");
-    if (probes_every < 0) bad("probes.every", "must be >= 0");
-    if (probes_radius < 0) bad("probes.radius", "must be >= 0");
-    if (hazard_every < 0) bad("hazard.every", "must be >= 0");
+            if (!((*domain_max)[a] > (*domain_min)[a])) bad("domain.max", "must be greater than domain.min on every axis");
+    not_empty(restart_from, "restart.from");
+    not_empty(probes_file, "probes.file");
+    not_empty(hazard_grid, "hazard.grid");
+    not_empty(sensors_file, "sensors.file");
+    not_negative(probes_every, "probes.every");
+    positive(probes_radius, "probes.radius");
+    not_negative(hazard_every, "hazard.every");
+    not_negative(sensors_every, "sensors.every");
     if (hazard_arrival_depth < 0) bad("hazard.arrival-depth", "must be >= 0");
-    if (!hazard_grid.empty() && hazard_grid_layer.empty()) bad("hazard.grid-layer", "must not be empty");
+    not_negative(hazard_wet_depth, "hazard.wet-depth");
+    if (hazard_grid && hazard_grid_layer.empty()) bad("hazard.grid-layer", "must not be empty");
     if (restart_hazard != "continue" && restart_hazard != "afresh")
         bad("restart.hazard", "must be 'continue' or 'afresh', not '" + restart_hazard + "'");
     if (rebalance_ratio <= 0 || rebalance_ratio > 1) bad("parallel.rebalance-ratio", "must be in (0, 1]");
+    dt = fixed_dt.value_or(0.0);
+    min = domain_min.value_or(std::vector<double>{});
+    max = domain_max.value_or(std::vector<double>{});
 
     is_periodic = {false, false, false};
     {

@@ -5,6 +5,7 @@
 #include <array>
 #include <cstdint>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -21,20 +22,26 @@ struct BoundaryGroup {
 };
 
 struct CaseConfig {
+    // Keys a user may leave out are std::optional (issue 15): "not given" is
+    // not a made-up 0. The scheme reads the derived fields below them.
     // [time]
-    double end = 1.0, dt = 0, alpha = 0.25, output_every = 0, checkpoint_every = 0;
+    double end = 1.0, alpha = 0.25;
+    std::optional<double> fixed_dt;             // time.dt
+    std::optional<double> output_every;         // not given: first and last state only
+    std::optional<double> checkpoint_every;     // not given: none
     bool adaptive = false;
     double dt_min = 1e-9;
-    std::int64_t max_steps = 0;
+    std::optional<std::int64_t> max_steps;      // not given: no limit
     double progress_every = 5.0;
     // [fluid]
-    double rho0 = 1000, nu = 1e-6, c0 = 0, max_speed = 0, gamma = 7;
+    double rho0 = 1000, nu = 1e-6, gamma = 7;
+    std::optional<double> c0, max_speed;        // c0 not given: 10 max_speed
     bool hydrostatic_start = true;
     // [sph]
     double h_factor = 1.2, xsph_epsilon = 0.5, cell_factor = 2.5;
     double artificial_viscosity = 0, density_diffusion = 0, shifting = 0;
     bool density_diffusion_hydrostatic = false;
-    int reorder_every = 100;
+    int reorder_every = 100;  // 0: never (an asked-for value, not "not given")
     double no_slip_beta_max = 1.5;
     bool viscosity_lattice_correction = false;
     bool viscosity_lattice_sheared = false;
@@ -45,22 +52,28 @@ struct CaseConfig {
     std::vector<double> gravity, body_force;
     // [domain]
     std::string periodic, open;
-    std::vector<double> min, max;
+    std::optional<std::vector<double>> domain_min, domain_max;  // not given: from the model's bounds
     // [boundary.GROUP]
     std::vector<std::string> boundary_velocity, boundary_wall_point, boundary_wall_normal;
     // [restart]
-    std::string restart_from;
+    std::optional<std::string> restart_from;    // not given: start from the model
     std::string restart_hazard = "continue";  // or "afresh" (hazard_recorder.hpp)
     // [parallel]
     double rebalance_ratio = 0.97;
     // [probes]
-    std::string probes_file;
-    double probes_every = 0;
-    double probes_radius = 0;
+    std::optional<std::string> probes_file;     // not given: no gauges
+    std::optional<double> probes_every;         // 0: every step; not given: at the snapshots
+    std::optional<double> probes_radius;        // not given: d0
     // [hazard] (hazard_recorder.hpp)
-    std::string hazard_grid, hazard_grid_layer = "elevation";
-    double hazard_every = 0, hazard_arrival_depth = 0;
+    std::optional<std::string> hazard_grid;     // not given: no maps
+    std::string hazard_grid_layer = "elevation";
+    std::optional<double> hazard_every;         // 0 or not given: every step
+    double hazard_arrival_depth = 0;
+    std::optional<double> hazard_wet_depth;     // not given: d0/2
     bool hazard_forces = false;
+    // [sensors] (hazard/pressure_sensor.hpp)
+    std::optional<std::string> sensors_file;    // not given: no pressure sensors
+    std::optional<double> sensors_every;        // 0 or not given: every step
 
     void declare(OptionSet& set);
     // Checks values and their combinations; throws OptionError naming the key.
@@ -71,7 +84,14 @@ struct CaseConfig {
     std::array<bool, 3> is_periodic{false, false, false};
     std::array<bool, 6> is_open{};  // x-, x+, y-, y+, z-, z+
     std::map<std::int32_t, BoundaryGroup> groups;
-    double sound_speed() const { return c0 > 0 ? c0 : 10.0 * max_speed; }
+    double dt = 0;                 // time.dt, 0 when not given (dt = alpha d0 / c0)
+    std::vector<double> min, max;  // domain.min, domain.max; empty when not given
+    double sound_speed() const { return c0 ? *c0 : 10.0 * max_speed.value_or(0.0); }
+    // Sampling intervals of the outputs, s of simulated time: 0 every step,
+    // -1 never (but at the start and the end).
+    double gauge_interval() const { return probes_every ? *probes_every : output_every.value_or(-1.0); }
+    double hazard_interval() const { return hazard_every.value_or(0.0); }
+    double sensor_interval() const { return sensors_every.value_or(0.0); }
 };
 
 }  // namespace cmd::sph

@@ -35,15 +35,16 @@ ParticleData read_share(const fs::path& file, ParticleAttributes* a, const Commu
 RunStart load_start(const CaseConfig& cfg, const fs::path& model, const Communicator& comm) {
     RunStart run;
     StartState& s = run.state;
-    if (cfg.restart_from.empty()) {
+    if (!cfg.restart_from) {
         ParticleAttributes a;
         s.particles = read_share(model, &a, comm, {});
         s.d0 = a.d0;
+        run.schema_version = a.schema_version;
         if (!(s.d0 > 0)) throw InputError(model.string() + ": attribute d0 is missing or not positive");
         // A snapshot used as a model keeps its fields but starts at t = 0.
         return run;
     }
-    const fs::path cp = cfg.restart_from;
+    const fs::path cp = *cfg.restart_from;
     std::ifstream in(cp);
     if (!in) throw InputError(cp.string() + ": cannot open the checkpoint (restart.from)");
     CheckpointMeta meta;
@@ -73,9 +74,17 @@ RunStart load_start(const CaseConfig& cfg, const fs::path& model, const Communic
         s.from_checkpoint = true;
         meta.next_snapshot = j.value("next_snapshot", std::int64_t{0});
         meta.next_checkpoint = j.value("next_checkpoint", std::int64_t{1});
+        if (j.contains("intervals")) {
+            const auto& iv = j.at("intervals");
+            meta.intervals_known = true;
+            if (!iv.at("output_every").is_null()) meta.output_every = iv.at("output_every").get<double>();
+            if (!iv.at("checkpoint_every").is_null()) meta.checkpoint_every = iv.at("checkpoint_every").get<double>();
+        }
+        // The model's convention, carried from the start (older checkpoints: their particle file's).
+        run.schema_version = j.value("schema_version", a.schema_version);
         for (const auto& e : j.value("snapshots", nlohmann::json::array()))
-            meta.snapshots.push_back(
-                {e.at("time").get<double>(), e.at("file").get<std::string>(), e.at("n").get<std::size_t>()});
+            meta.snapshots.push_back({e.at("time").get<double>(), e.at("file").get<std::string>(),
+                                      e.at("n").get<std::size_t>(), e.value("normals", false)});
         if (j.contains("hazard")) meta.hazard = j.at("hazard").get<std::string>();
     } catch (const nlohmann::json::exception& e) {
         throw InputError(cp.string() + ": not a cmdhub sph checkpoint (" + e.what() + ")");
@@ -99,9 +108,15 @@ std::string checkpoint_json(const Simulation& sim, const CheckpointRecord& r, co
     j["removed_boundary"] = sim.removed_boundary();
     j["next_snapshot"] = r.next_snapshot;
     j["next_checkpoint"] = r.next_checkpoint;
+    // The intervals the indices count in: a restart with other intervals
+    // schedules by simulated time instead (run_output.hpp, OutputSchedule).
+    auto opt = [](const std::optional<double>& v) { return v ? nlohmann::json(*v) : nlohmann::json(nullptr); };
+    j["intervals"] = {{"output_every", opt(r.output_every)}, {"checkpoint_every", opt(r.checkpoint_every)}};
+    j["schema_version"] = r.schema_version;
     j["snapshots"] = nlohmann::json::array();
     if (r.snapshots)
-        for (const auto& s : *r.snapshots) j["snapshots"].push_back({{"time", s.time}, {"file", s.h5_name}, {"n", s.n}});
+        for (const auto& s : *r.snapshots)
+            j["snapshots"].push_back({{"time", s.time}, {"file", s.h5_name}, {"n", s.n}, {"normals", s.normals}});
     // The hazard recorder's state, so that a continued run continues its outputs.
     if (!r.hazard.empty()) j["hazard"] = r.hazard;
     // Rows per rank and the tree: a restart on as many ranks continues bit for bit.

@@ -21,13 +21,20 @@ namespace cmd::sph {
 // What checkpoint.json says beyond the particles (StartState has those).
 struct CheckpointMeta {
     std::filesystem::path file;              // the checkpoint.json read
+    // The output schedule: the next snapshot (checkpoint) index and the
+    // interval it counts in (not given: the run had none).
     std::int64_t next_snapshot = 0, next_checkpoint = 1;
+    std::optional<double> output_every, checkpoint_every;
+    bool intervals_known = false;            // older checkpoints do not say
     std::vector<SnapshotEntry> snapshots;    // the series so far, names relative to its folder
     std::string hazard;                      // hazard state file name, relative; empty: none
 };
 
 struct RunStart {
     StartState state;
+    // The model's particle-file convention (ParticleAttributes::schema_version),
+    // kept by snapshots and checkpoints: the hazard ground depends on it.
+    int schema_version = kParticleSchemaVersion;
     std::optional<CheckpointMeta> checkpoint;  // set when restarting
 };
 
@@ -43,6 +50,8 @@ struct CheckpointRecord {
     std::string particles;  // checkpoint_<step>.h5
     std::string hazard;     // empty: none
     std::int64_t next_snapshot = 0, next_checkpoint = 1;
+    std::optional<double> output_every, checkpoint_every;
+    int schema_version = kParticleSchemaVersion;
     const std::vector<SnapshotEntry>* snapshots = nullptr;
 };
 std::string checkpoint_json(const Simulation& sim, const CheckpointRecord& r, const std::vector<std::uint64_t>& counts);

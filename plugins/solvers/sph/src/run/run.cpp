@@ -1,12 +1,14 @@
 // A whole run (run_case): the start, the time loop with its output schedule,
-// the warnings and progress lines, and the end.
+// the warnings and progress, and the end.
 #include "run/run.hpp"
 
-#include <cstdio>
+#include <unistd.h>
+
 #include <iostream>
-#include <sstream>
+#include <memory>
 
 #include "cmdhub/error.hpp"
+#include "cmdhub/text.hpp"
 
 #include "hazard/hazard_recorder.hpp"
 #include "run/checkpoint.hpp"
@@ -34,24 +36,25 @@ RunStart agreed_start(const CaseConfig& cfg, const fs::path& model, const Commun
     return start;
 }
 
-// A continued run continues the hazard maps, gauges and forces from the
-// checkpoint's state (unless restart.hazard = afresh); a checkpoint without
-// one (written before hazard states were kept, or by a run without hazard
-// outputs) starts them afresh, with a warning. Returns what was done, for the report.
+// A continued run continues the hazard maps, gauges, forces and sensors from
+// the checkpoint's state (unless restart.hazard = afresh); a checkpoint
+// without one (written before hazard states were kept, or by a run without
+// hazard outputs) starts them afresh, with a warning. Returns what was done,
+// for the report.
 std::string restore_hazard(HazardRecorder& hazard, const CaseConfig& cfg, const CheckpointMeta& cp,
                            const Communicator& comm, bool talk, double t) {
     if (cfg.restart_hazard == "afresh") return "afresh (restart.hazard = afresh)";
     if (cp.hazard.empty()) {
         if (talk)
-            std::cout << "sph: warning: " << cfg.restart_from
+            std::cout << "sph: warning: " << *cfg.restart_from
                       << " has no hazard state (an older checkpoint, or one of a run without hazard outputs): "
                          "the hazard maps, gauges and forces start afresh at t = "
-                      << t << " s and cover the continued run only" << std::endl;
+                      << to_text(t) << " s and cover the continued run only" << std::endl;
         return "afresh (the checkpoint has no hazard state)";
     }
     std::string err;
     try {
-        hazard.restore(cp.file.parent_path() / cp.hazard, cfg.restart_from);
+        hazard.restore(cp.file.parent_path() / cp.hazard, *cfg.restart_from);
     } catch (const std::exception& e) {
         err = e.what();
     }
@@ -59,6 +62,45 @@ std::string restore_hazard(HazardRecorder& hazard, const CaseConfig& cfg, const 
     if (!err.empty()) throw InputError(err);
     return "continued";
 }
+
+// The run's progress for its user (rank 0): on a terminal a bar with the time
+// left (cmd::Progress, on stderr), otherwise a plain line every
+// time.progress-every seconds of wall time on stdout.
+class RunProgress {
+public:
+    RunProgress(const CaseConfig& cfg, const Report& report, bool talk, double t_first)
+        : cfg_(cfg), talk_(talk), t_first_(t_first) {
+        if (talk_ && ::isatty(STDERR_FILENO)) {
+            ProgressOptions o;
+            o.terminal = 1;
+            bar_ = std::make_unique<Progress>(report, "sph", cfg.end - t_first, o);
+        }
+    }
+    void update(const Simulation& sim, std::int64_t steps_done, double wall) {
+        if (!talk_) return;
+        if (bar_) {
+            bar_->update(sim.time() - t_first_, "step " + std::to_string(sim.step_count()) + ", t = " +
+                                                   to_text(sim.time(), 4) + " s, max|v| = " +
+                                                   to_text(sim.max_speed(), 3) + " m/s");
+        } else if (wall - last_ >= cfg_.progress_every) {
+            last_ = wall;
+            std::cout << progress_line(sim, cfg_.end, wall, steps_done) << std::endl;
+        }
+    }
+    // Before a line of its own on the terminal (a warning).
+    void interrupt() {
+        if (bar_) std::cerr << "\r\033[K" << std::flush;
+    }
+    void finish() {
+        if (bar_) bar_->finish();
+    }
+
+private:
+    const CaseConfig& cfg_;
+    bool talk_;
+    double t_first_, last_ = 0;
+    std::unique_ptr<Progress> bar_;
+};
 
 }  // namespace
 
@@ -68,86 +110,89 @@ int run_case(const CaseConfig& cfg, const RunPaths& paths, Report& report, const
     const bool talk = comm.rank() == 0 && !report.quiet;
     RunStart start = agreed_start(cfg, paths.model, comm);
     const std::optional<CheckpointMeta> cp = std::move(start.checkpoint);
+    const int schema_version = start.schema_version;
+    const bool normals = comm.max(start.state.particles.has_normals() ? 1.0 : 0.0) > 0;
     Simulation sim(cfg, std::move(start.state), comm);
-    RunOutput output(paths.output, comm, cp ? &*cp : nullptr);
+    RunOutput output(paths.output, comm, cp ? &*cp : nullptr, schema_version, normals);
 
-    // Hazard maps, gauges and building forces (docs/hazard.md), sampled as the run goes.
-    HazardRecorder hazard(cfg, comm);
+    // Hazard maps, gauges, building forces and pressure sensors (docs/hazard.md), sampled as the run goes.
+    HazardRecorder hazard(cfg, comm, schema_version);
     RunFigures fig;
     fig.restarted = cp.has_value();
     if (cp && hazard.active()) fig.hazard_restart = restore_hazard(hazard, cfg, *cp, comm, talk, sim.time());
 
-    // The output schedule: the k-th snapshot (checkpoint) is due at k times its interval.
-    std::int64_t next_snap = cp ? cp->next_snapshot : 0, next_cp = cp ? cp->next_checkpoint : 1;
-    const double dt_est = sim.dt();
-    auto due = [&](double every, std::int64_t k) {
-        return every > 0 && sim.time() >= static_cast<double>(k) * every - 0.5 * dt_est;
-    };
-    if (hazard.active()) hazard.sample(sim);
+    // The output schedule, by simulated time (OutputSchedule).
+    OutputSchedule snaps{cfg.output_every}, cps{cfg.checkpoint_every, 1};
+    if (cp) {
+        snaps.resume(cp->output_every, cp->next_snapshot, cp->intervals_known, sim.time(), sim.dt());
+        cps.resume(cp->checkpoint_every, cp->next_checkpoint, cp->intervals_known, sim.time(), sim.dt());
+    }
+    if (hazard.active()) {
+        hazard.sample(sim);
+        // The time series files (gauges, forces, sensors) grow as they are sampled.
+        output.on_root([&] { hazard.open_series(output.folder()); });
+    }
     if (!cp) {
         output.snapshot(sim);
-        if (cfg.output_every > 0) next_snap = 1;
+        snaps.done(sim.time(), sim.dt());
     }
     if (talk) {
-        std::ostringstream o;
-        o << "sph: " << sim.fluid_count() << " fluid and " << sim.boundary_count()
-          << " boundary particles, d0 = " << sim.d0() << " m, h = " << sim.h() << " m, c0 = " << sim.c0()
-          << " m/s, dt = " << sim.dt() << " s, t = " << sim.time() << " to " << cfg.end << " s";
-        if (cp) o << " (restart at step " << sim.step_count() << ")";
-        std::cout << o.str() << std::endl;
+        std::cout << "sph: " << sim.fluid_count() << " fluid and " << sim.boundary_count()
+                  << " boundary particles, d0 = " << to_text(sim.d0()) << " m, h = " << to_text(sim.h())
+                  << " m, c0 = " << to_text(sim.c0()) << " m/s, dt = " << to_text(sim.dt()) << " s, t = "
+                  << to_text(sim.time()) << " to " << to_text(cfg.end) << " s"
+                  << (cp ? " (restart at step " + std::to_string(sim.step_count()) + ")" : std::string())
+                  << std::endl;
         for (const auto& w : sim.warnings()) std::cout << "sph: warning: " << w << std::endl;
     }
 
     fig.first_step = sim.step_count();
     fig.t_first = sim.time();
-    double last_progress = 0;
+    RunProgress progress(cfg, report, talk, sim.time());
     bool snap_at_end = false;
     Stopwatch loop_clock;
     try {
         while (sim.time() < cfg.end - 0.5 * sim.dt() &&
-               (cfg.max_steps == 0 || sim.step_count() - fig.first_step < cfg.max_steps)) {
+               (!cfg.max_steps || sim.step_count() - fig.first_step < *cfg.max_steps)) {
             fig.particle_steps += sim.fluid_count();
             sim.step();
             if (observer) observer(sim);
             // c0 = 10 max_speed keeps density errors near 1 % only while the flow stays below
             // max_speed (SPEC 10); say once when it does not.
-            if (!fig.max_speed_exceeded && cfg.c0 <= 0 && sim.max_speed() > cfg.max_speed) {
+            if (!fig.max_speed_exceeded && !cfg.c0 && sim.max_speed() > *cfg.max_speed) {
                 fig.max_speed_exceeded = true;
                 if (talk) {
-                    char w[256];
-                    std::snprintf(w, sizeof w,
-                                  "sph: warning: max|v| = %.4g m/s at t = %.4g s exceeds fluid.max-speed = %.4g m/s, "
-                                  "so c0 = %.3g m/s is less than 10 max|v|; raise fluid.max-speed",
-                                  sim.max_speed(), sim.time(), cfg.max_speed, sim.c0());
-                    std::cout << w << std::endl;
+                    progress.interrupt();
+                    std::cout << "sph: warning: max|v| = " << to_text(sim.max_speed(), 4) << " m/s at t = "
+                              << to_text(sim.time(), 4) << " s exceeds fluid.max-speed = "
+                              << to_text(*cfg.max_speed, 4) << " m/s, so c0 = " << to_text(sim.c0(), 3)
+                              << " m/s is less than 10 max|v|; raise fluid.max-speed" << std::endl;
                 }
             }
             snap_at_end = false;
-            if (due(cfg.output_every, next_snap)) {
+            if (snaps.due(sim.time(), sim.dt())) {
                 output.snapshot(sim);
-                ++next_snap;
+                snaps.done(sim.time(), sim.dt());
                 snap_at_end = true;
             }
             if (hazard.active()) hazard.sample(sim);
-            if (due(cfg.checkpoint_every, next_cp)) {
-                ++next_cp;
-                output.checkpoint(sim, hazard, next_snap, next_cp);
+            if (cps.due(sim.time(), sim.dt())) {
+                cps.done(sim.time(), sim.dt());
+                output.checkpoint(sim, hazard, snaps, cps);
             }
-            const double wall = loop_clock.seconds();
-            if (talk && wall - last_progress >= cfg.progress_every) {
-                last_progress = wall;
-                std::cout << progress_line(sim, cfg.end, wall, sim.step_count() - fig.first_step) << std::endl;
-            }
+            progress.update(sim, sim.step_count() - fig.first_step, loop_clock.seconds());
         }
     } catch (const SolverFault& f) {
+        progress.interrupt();
         throw Error(std::string(f.what()) + "; last good snapshot: " +
                     (output.last_snapshot().empty() ? std::string("none") : output.last_snapshot()));
     }
+    progress.finish();
     if (!snap_at_end) output.snapshot(sim);
     // The final checkpoint lists every snapshot, so a continued run extends the
     // series. It is written before the end's extra hazard sample: a run
     // continued from it samples on the uninterrupted run's schedule.
-    if (cfg.checkpoint_every > 0) output.checkpoint(sim, hazard, next_snap, next_cp);
+    if (cfg.checkpoint_every) output.checkpoint(sim, hazard, snaps, cps);
     if (hazard.active()) {
         hazard.sample(sim, true);
         output.on_root([&] { hazard.finish(output.folder()); });

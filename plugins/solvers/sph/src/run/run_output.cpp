@@ -1,5 +1,6 @@
 #include "run/run_output.hpp"
 
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 
@@ -17,8 +18,9 @@ std::string snapshot_name(std::int64_t k) {
     return b;
 }
 
-ParticleAttributes attributes_of(const Simulation& sim) {
+ParticleAttributes attributes_of(const Simulation& sim, int schema_version) {
     ParticleAttributes a;
+    a.schema_version = schema_version;
     a.d0 = sim.d0();
     a.smoothing_length = sim.h();
     a.time = sim.time();
@@ -27,8 +29,20 @@ ParticleAttributes attributes_of(const Simulation& sim) {
 }
 }  // namespace
 
-RunOutput::RunOutput(const fs::path& folder, const Communicator& comm, const CheckpointMeta* restart)
-    : out_(folder), comm_(comm) {
+void OutputSchedule::done(double t, double dt) {
+    if (every) next = static_cast<std::int64_t>(std::floor((t + 0.5 * dt) / *every)) + 1;
+}
+
+void OutputSchedule::resume(const std::optional<double>& was_every, std::int64_t was_next, bool known, double t,
+                            double dt) {
+    // A checkpoint that does not say its intervals (older ones) counted in the case's.
+    if (!known || was_every == every) next = was_next;
+    else done(t, dt);
+}
+
+RunOutput::RunOutput(const fs::path& folder, const Communicator& comm, const CheckpointMeta* restart,
+                     int schema_version, bool normals)
+    : out_(folder), comm_(comm), schema_version_(schema_version), normals_(normals) {
     on_root([&] {
         std::error_code ec;
         fs::create_directories(out_ / "snapshots", ec);
@@ -58,33 +72,37 @@ void RunOutput::on_root(const std::function<void()>& f) const {
 
 // Particle files: every rank writing its slice (parallel HDF5).
 std::size_t RunOutput::write_particles(const Simulation& sim, const fs::path& file) const {
+    ParticleData d = sim.particles();
+    if (!normals_) d.normal_x.clear(), d.normal_y.clear(), d.normal_z.clear();  // a model without normals
     if (comm_.serial()) {
-        ParticleData d = sim.particles();
-        write_particle_file(file, d, attributes_of(sim));
+        write_particle_file(file, d, attributes_of(sim, schema_version_));
         return d.size();
     }
-    return write_particle_file_collective(file, sim.particles(), attributes_of(sim), comm_.comm_f());
+    return write_particle_file_collective(file, d, attributes_of(sim, schema_version_), comm_.comm_f());
 }
 
 void RunOutput::snapshot(const Simulation& sim) {
     const std::string name = snapshot_name(snap_index_++);
     const fs::path file = out_ / "snapshots" / name;
     const std::size_t n = write_particles(sim, file);
-    series_.push_back({sim.time(), "snapshots/" + name, n});
+    series_.push_back({sim.time(), "snapshots/" + name, n, normals_});
     on_root([&] { write_xdmf_series(series_file(), series_, true); });
     last_snapshot_ = file.string();
 }
 
-void RunOutput::checkpoint(const Simulation& sim, HazardRecorder& hazard, std::int64_t next_snapshot,
-                           std::int64_t next_checkpoint) {
+void RunOutput::checkpoint(const Simulation& sim, HazardRecorder& hazard, const OutputSchedule& snapshots,
+                           const OutputSchedule& checkpoints) {
     char b[48];
     std::snprintf(b, sizeof b, "checkpoint_%09lld.h5", static_cast<long long>(sim.step_count()));
     write_particles(sim, out_ / b);
     const auto counts = comm_.allgather(sim.state().n_local);
     CheckpointRecord rec;
     rec.particles = b;
-    rec.next_snapshot = next_snapshot;
-    rec.next_checkpoint = next_checkpoint;
+    rec.next_snapshot = snapshots.next;
+    rec.next_checkpoint = checkpoints.next;
+    rec.output_every = snapshots.every;
+    rec.checkpoint_every = checkpoints.every;
+    rec.schema_version = schema_version_;
     rec.snapshots = &series_;
     if (hazard.active()) {
         char h[64];

@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -20,17 +21,39 @@
 
 namespace cmd::sph {
 
+// Outputs due every `every` s of simulated time, the k-th at t = k every
+// (time.output-every, time.checkpoint-every). The index resumes from a
+// checkpoint that counted in the same interval (so a continued run writes
+// the uninterrupted run's files); with another interval the next output is
+// the first of the new interval after the restart's time, so that a restart
+// that halves the interval does not write one at every step until its
+// counter catches up (issue 20 item 4).
+struct OutputSchedule {
+    std::optional<double> every;  // not given: never
+    std::int64_t next = 0;
+
+    bool due(double t, double dt) const { return every && t >= static_cast<double>(next) * *every - 0.5 * dt; }
+    // After an output at t: the first index due later than this step.
+    void done(double t, double dt);
+    // At a restart at t: `was_every`, `was_next` from the checkpoint.
+    void resume(const std::optional<double>& was_every, std::int64_t was_next, bool known, double t, double dt);
+};
+
 class RunOutput {
 public:
     // Makes the folder (collective). A restart in the same folder lists the
-    // checkpoint's earlier snapshots again.
-    RunOutput(const std::filesystem::path& folder, const Communicator& comm, const CheckpointMeta* restart);
+    // checkpoint's earlier snapshots again. `schema_version`: the model's
+    // particle-file convention, which snapshots and checkpoints keep;
+    // `normals`: whether the model's boundary particles carry normals (every
+    // rank alike), which they keep too.
+    RunOutput(const std::filesystem::path& folder, const Communicator& comm, const CheckpointMeta* restart,
+              int schema_version = kParticleSchemaVersion, bool normals = false);
 
     // Collective.
     void snapshot(const Simulation& sim);
-    // Collective. `next_snapshot`, `next_checkpoint`: the schedule to resume.
-    void checkpoint(const Simulation& sim, HazardRecorder& hazard, std::int64_t next_snapshot,
-                    std::int64_t next_checkpoint);
+    // Collective. `snapshots`, `checkpoints`: the schedule to resume.
+    void checkpoint(const Simulation& sim, HazardRecorder& hazard, const OutputSchedule& snapshots,
+                    const OutputSchedule& checkpoints);
     // Runs f on rank 0; its error, if any, is thrown on every rank.
     void on_root(const std::function<void()>& f) const;
 
@@ -45,6 +68,8 @@ private:
 
     std::filesystem::path out_;
     Communicator comm_;
+    int schema_version_;
+    bool normals_;
     std::vector<SnapshotEntry> series_;
     std::int64_t snap_index_ = 0;
     std::string last_snapshot_, last_checkpoint_, last_hazard_checkpoint_;

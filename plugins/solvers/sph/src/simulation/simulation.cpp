@@ -355,6 +355,11 @@ ParticleData Simulation::particles() const {
     d.kind = take(P.kind); d.id = take(P.id); d.group = take(P.group);
     d.vx = take(P.vx); d.vy = take(P.vy); d.vz = take(P.vz);
     d.density = take(P.rho); d.pressure = take(P.p);
+    // The boundary particles' normals (particle-file schema 2; zero for fluid
+    // and for particles without one), so that snapshots and checkpoints keep them.
+    d.normal_x.assign(n, 0.0); d.normal_y.assign(n, 0.0); d.normal_z.assign(n, 0.0);
+    for (std::size_t i = 0; i < n; ++i)
+        if (P.kind[i] == kBoundary) d.normal_x[i] = P.bnx[i], d.normal_y[i] = P.bny[i], d.normal_z[i] = P.bnz[i];
     return d;
 }
 

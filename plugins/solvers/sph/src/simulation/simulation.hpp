@@ -110,7 +110,7 @@ public:
     };
     const StepTimes& step_times() const { return times_; }
 
-    // The local particles as a particle file's data (with solver fields).
+    // The local particles as a particle file's data (with solver fields and the boundary particles' normals).
     ParticleData particles() const;
     // Local particles (0 .. n_local), then ghosts when refresh_neighbours() was
     // called since the last step.
