@@ -587,12 +587,13 @@ TEST(SphHazard, SplitOverRanksGivesTheSameMapsAndForces) {
     const auto ground = cmd::sph::hazard_ground(elev, nullptr, 0.0, all, serial, "test");
     cmd::sph::MapSettings ms;
     ms.d0 = s.d0, ms.h = 1.2 * s.d0, ms.arrival_depth = 0.2;
+    ms.method = cmd::sph::DepthMethod::ColumnVolume;
     cmd::sph::HazardMaps whole(ground, ms), split(ground, ms);
-    // The kernel surface: each "rank" evaluates the cells whose centre is in
-    // its part (here x < 0.6 m for the first), with its locals and ghosts.
+    // The sums' path (the column volume); the kernel surface, whose verticals
+    // need the ranks together, is compared on 2-4 real ranks by sph_parallel_test.
     auto pw = whole.accumulate(all);
-    auto p0 = split.accumulate(r0, [](double x, double) { return x < 0.6; });
-    cmd::sph::HazardMaps::combine(p0, split.accumulate(r1, [](double x, double) { return x >= 0.6; }));
+    auto p0 = split.accumulate(r0);
+    cmd::sph::HazardMaps::combine(p0, split.accumulate(r1));
     whole.update(pw, 0.0);
     split.update(p0, 0.0);
     const auto a = whole.max_depth(), b = split.max_depth(), sa = whole.max_speed(), sb = split.max_speed();

@@ -28,6 +28,8 @@ cp "$here/doc/tank.ini" "$here/doc/tank_gauges.csv" . || fail "copy the case"
 "$MPIEXEC" -np 1 --oversubscribe "$CMDSOLVE" --solver sph --model tank.h5 --case tank.ini --output run \
     --sph.time.max-steps 5 >solve.out || { cat solve.out; fail "cmdsolve exit"; }
 tail -3 solve.out
-# At t = 0 the gauge in the column reads the water surface asked over the floor.
-grep -q '^0,0,column,0.61,0.51,0.55,' run/gauges.csv || { cat run/gauges.csv; fail "the column's gauge does not read 0.55 m at t = 0"; }
+# At t = 0 the gauge in the column reads the water surface asked over the
+# floor (the solver's kernel surface, docs/hazard.md: within 1 mm, d0 / 20).
+awk -F, '$1 == 0 && $3 == "column" { found = 1; d = $6 - 0.55; ok = d < 0.001 && d > -0.001 } END { exit !(found && ok) }' run/gauges.csv ||
+  { cat run/gauges.csv; fail "the column's gauge does not read 0.55 m at t = 0"; }
 echo "PASS"

@@ -99,65 +99,109 @@ HazardMaps::HazardMaps(HazardGround ground, const MapSettings& s) : g_(std::move
     in_model_.assign(n, 0);
 }
 
-ColumnSurface kernel_surface(const ParticleSet& p, const std::vector<std::uint32_t>& candidates, double x, double y,
-                             double ground, const CubicSplineKernel& W, bool flat, double dz) {
+std::vector<ColumnSurface> kernel_surfaces(const ParticleSet& p, const std::vector<Column>& columns,
+                                           const std::function<void(std::size_t, std::vector<std::uint32_t>&)>& candidates,
+                                           const CubicSplineKernel& W, bool flat, double dz, const Communicator& comm,
+                                           const PointOwner& owns) {
     const double sup = W.support(), sup2 = sup * sup;
     struct Near {
         double z, r2h, v;  // height, horizontal distance squared, volume
         std::uint32_t i;
         bool operator<(const Near& o) const { return z < o.z; }
     };
+    struct Level {
+        double z, vx, vy, vz, w;  // a level's fluid weight and weighted velocity
+    };
+    const std::size_t m = columns.size();
+    std::vector<double> surface(m, kInf);
+    std::vector<std::vector<Level>> levels(m);
     std::vector<Near> near;
-    near.reserve(candidates.size());
-    double top = -kInf;
-    for (auto q : candidates) {
-        const double ex = p.x[q] - x, ey = flat ? 0.0 : p.y[q] - y, r2h = ex * ex + ey * ey;
-        if (r2h >= sup2 || p.z[q] <= ground - sup) continue;
-        near.push_back({p.z[q], r2h, p.mass[q] / p.rho[q], q});
-        if (p.kind[q] == kFluid) top = std::max(top, p.z[q]);
-    }
-    ColumnSurface s;
-    if (!(top > ground - 0.5 * sup)) return s;  // no water over the ground
-    std::sort(near.begin(), near.end());
-    // Levels up from the ground; a window of the candidates within sup in z.
-    std::size_t lo = 0;
-    double prev_z = ground, prev_c = -1, surface = ground, fw_sum = 0;
-    for (double z = ground; z <= top + sup; z += dz) {
-        while (lo < near.size() && near[lo].z <= z - sup) ++lo;
-        double c = 0, fx = 0, fy = 0, fz = 0, fw = 0;
-        for (std::size_t q = lo; q < near.size() && near[q].z < z + sup; ++q) {
-            const double ez = near[q].z - z, r2 = near[q].r2h + ez * ez;
-            if (r2 >= sup2) continue;
-            const double w = W.W(std::sqrt(r2)) * near[q].v;
-            c += w;
-            const auto i = near[q].i;
-            if (p.kind[i] == kFluid) fx += w * p.vx[i], fy += w * p.vy[i], fz += w * p.vz[i], fw += w;
+    std::vector<std::uint32_t> cand;
+    for (std::size_t c = 0; c < m; ++c) {
+        const Column& col = columns[c];
+        if (!std::isfinite(col.ground)) continue;
+        cand.clear();
+        candidates(c, cand);
+        near.clear();
+        double top = -kInf;
+        for (auto q : cand) {
+            const double ex = p.x[q] - col.x, ey = flat ? 0.0 : p.y[q] - col.y, r2h = ex * ex + ey * ey;
+            if (r2h >= sup2 || p.z[q] <= col.ground - sup) continue;
+            near.push_back({p.z[q], r2h, p.mass[q] / p.rho[q], q});
+            if (p.kind[q] == kFluid) top = std::max(top, p.z[q]);
         }
-        if (c < 0.5) {
-            surface = prev_c < 0 ? ground : prev_z + (z - prev_z) * (prev_c - 0.5) / (prev_c - c);
-            break;
+        std::sort(near.begin(), near.end());
+        // C and the fluid's sums at z.
+        auto at = [&](double z) {
+            Level L{z, 0, 0, 0, 0};
+            double s = 0;
+            for (auto it = std::lower_bound(near.begin(), near.end(), Near{z - sup, 0, 0, 0});
+                 it != near.end() && it->z < z + sup; ++it) {
+                const double ez = it->z - z, r2 = it->r2h + ez * ez;
+                if (r2 >= sup2) continue;
+                const double w = W.W(std::sqrt(r2)) * it->v;
+                s += w;
+                if (p.kind[it->i] == kFluid) L.vx += w * p.vx[it->i], L.vy += w * p.vy[it->i], L.vz += w * p.vz[it->i], L.w += w;
+            }
+            return std::make_pair(s, L);
+        };
+        // The levels this rank owns, from the ground up; the first crossing
+        // below 1/2 among them (the level below the first owned one is
+        // evaluated too, with the ghosts, so a crossing between two ranks'
+        // levels is found by the upper one).
+        const double zmax = (top > -kInf ? top : col.ground) + sup;
+        bool have_prev = false;
+        double prev_z = 0, prev_c = 0;
+        for (long l = 0;; ++l) {
+            const double z = col.ground + static_cast<double>(l) * dz;
+            if (z > zmax) break;
+            if (owns && !owns(col.x, col.y, z)) {
+                if (have_prev) break;  // past this rank's part (one interval per vertical)
+                continue;
+            }
+            if (!have_prev && l > 0) {
+                prev_z = z - dz;
+                prev_c = at(prev_z).first;
+                have_prev = true;
+            }
+            const auto [cz, L] = at(z);
+            if (cz < 0.5) {
+                if (l == 0) surface[c] = col.ground;  // dry at the ground
+                else if (prev_c >= 0.5) surface[c] = prev_z + dz * (prev_c - 0.5) / (prev_c - cz);
+                else continue;  // air over water of another rank's levels: keep looking
+                break;
+            }
+            levels[c].push_back(L);
+            have_prev = true;
+            prev_z = z, prev_c = cz;
         }
-        s.vx += fx, s.vy += fy, s.vz += fz, fw_sum += fw;
-        prev_z = z, prev_c = c;
-        surface = z;
     }
-    s.depth = std::max(0.0, surface - ground);
-    s.weight = fw_sum;
-    if (fw_sum > 0) s.vx /= fw_sum, s.vy /= fw_sum, s.vz /= fw_sum;
-    return s;
+    comm.min(surface);
+    // The fluid below the surface.
+    std::vector<double> sums(4 * m, 0.0);
+    for (std::size_t c = 0; c < m; ++c)
+        for (const Level& L : levels[c])
+            if (L.z < surface[c]) {
+                sums[4 * c] += L.vx, sums[4 * c + 1] += L.vy, sums[4 * c + 2] += L.vz, sums[4 * c + 3] += L.w;
+            }
+    comm.sum(sums);
+    std::vector<ColumnSurface> out(m);
+    for (std::size_t c = 0; c < m; ++c) {
+        if (!std::isfinite(surface[c]) || !std::isfinite(columns[c].ground)) continue;
+        ColumnSurface& s = out[c];
+        s.depth = std::max(0.0, surface[c] - columns[c].ground);
+        s.weight = sums[4 * c + 3];
+        if (s.weight > 0) s.vx = sums[4 * c] / s.weight, s.vy = sums[4 * c + 1] / s.weight, s.vz = sums[4 * c + 2] / s.weight;
+        if (s.depth == 0) s = ColumnSurface{};
+    }
+    return out;
 }
 
-namespace {
-
-// The kernel surface of the cells `owns` picks (hazard_maps.hpp): into
-// r.vol (depth), r.mom and r.wt (the fluid's kernel-weighted velocity below
-// the surface). Over locals and ghosts.
-void kernel_surfaces(const ParticleSet& p, const HazardGround& g, const MapSettings& s, const CellOwner& owns,
-                     HazardMaps::Partial& r) {
-    const GridSpec& G = g.spec;
-    const CubicSplineKernel W(s.h, s.dimensions);
+void HazardMaps::surfaces(const ParticleSet& p, Partial& r, const Communicator& comm, const PointOwner& owns) const {
+    const GridSpec& G = g_.spec;
+    const CubicSplineKernel W(s_.h, s_.dimensions);
     const double sup = W.support();
-    const bool flat = s.dimensions == 2;  // a 2D model: distances in x-z
+    const bool flat = s_.dimensions == 2;  // a 2D model: distances in x-z
     const auto di = static_cast<long>(std::ceil(sup / G.dx)), dj = flat ? 0L : static_cast<long>(std::ceil(sup / G.dy));
     // The particles (fluid and boundary, locals and ghosts) by map cell.
     std::vector<std::vector<std::uint32_t>> bins(G.size());
@@ -165,32 +209,28 @@ void kernel_surfaces(const ParticleSet& p, const HazardGround& g, const MapSetti
         const long c = cell_of(G, p.x[i], flat ? G.yc(0) : p.y[i]);
         if (c >= 0) bins[static_cast<std::size_t>(c)].push_back(static_cast<std::uint32_t>(i));
     }
-    std::vector<std::uint32_t> cand;
-    for (std::size_t j = 0; j < G.ny; ++j)
-        for (std::size_t i = 0; i < G.nx; ++i) {
-            const std::size_t k = j * G.nx + i;
-            if (!std::isfinite(g.surface[k])) continue;
-            const double xc = G.xc(i), yc = G.yc(j);
-            if (owns && !owns(xc, yc)) continue;
-            cand.clear();
-            for (long jj = static_cast<long>(j) - dj; jj <= static_cast<long>(j) + dj; ++jj) {
-                if (jj < 0 || jj >= static_cast<long>(G.ny)) continue;
-                for (long ii = static_cast<long>(i) - di; ii <= static_cast<long>(i) + di; ++ii) {
-                    if (ii < 0 || ii >= static_cast<long>(G.nx)) continue;
-                    const auto& b = bins[static_cast<std::size_t>(jj) * G.nx + static_cast<std::size_t>(ii)];
-                    cand.insert(cand.end(), b.begin(), b.end());
-                }
+    std::vector<Column> cols(G.size());
+    for (std::size_t k = 0; k < G.size(); ++k) cols[k] = {G.xc(k % G.nx), G.yc(k / G.nx), g_.surface[k]};
+    auto cand = [&](std::size_t k, std::vector<std::uint32_t>& out) {
+        const long i = static_cast<long>(k % G.nx), j = static_cast<long>(k / G.nx);
+        for (long jj = j - dj; jj <= j + dj; ++jj) {
+            if (jj < 0 || jj >= static_cast<long>(G.ny)) continue;
+            for (long ii = i - di; ii <= i + di; ++ii) {
+                if (ii < 0 || ii >= static_cast<long>(G.nx)) continue;
+                const auto& b = bins[static_cast<std::size_t>(jj) * G.nx + static_cast<std::size_t>(ii)];
+                out.insert(out.end(), b.begin(), b.end());
             }
-            const ColumnSurface c = kernel_surface(p, cand, xc, yc, g.surface[k], W, flat, 0.25 * s.d0);
-            r.vol[k] = c.depth;
-            r.mom[2 * k] = c.vx * c.weight, r.mom[2 * k + 1] = c.vy * c.weight;
-            r.wt[k] = c.weight;
         }
+    };
+    const auto s = kernel_surfaces(p, cols, cand, W, flat, 0.25 * s_.d0, comm, owns);
+    for (std::size_t k = 0; k < G.size(); ++k) {
+        r.vol[k] = s[k].depth;
+        r.mom[2 * k] = s[k].vx * s[k].weight, r.mom[2 * k + 1] = s[k].vy * s[k].weight;
+        r.wt[k] = s[k].weight;
+    }
 }
 
-}  // namespace
-
-HazardMaps::Partial HazardMaps::accumulate(const ParticleSet& p, const CellOwner& owns) const {
+HazardMaps::Partial HazardMaps::accumulate(const ParticleSet& p) const {
     const GridSpec& G = g_.spec;
     const std::size_t n = G.size();
     Partial r;
@@ -206,10 +246,7 @@ HazardMaps::Partial HazardMaps::accumulate(const ParticleSet& p, const CellOwner
         r.any[k] = 1.0;
         if (p.kind[i] == kFluid) r.top[k] = std::max(r.top[k], p.z[i] + 0.5 * s_.d0);
     }
-    if (s_.method == DepthMethod::KernelSurface) {
-        kernel_surfaces(p, g_, s_, owns, r);
-        return r;
-    }
+    if (s_.method == DepthMethod::KernelSurface) return r;  // surfaces()
     // The column kernel: support 2 ell, at least the cell (so every particle
     // reaches its own cell's centre).
     const double ell = std::max(s_.h, 0.5 * std::max(G.dx, s_.dimensions == 2 ? 0.0 : G.dy));
@@ -266,13 +303,17 @@ void HazardMaps::combine(Partial& into, const Partial& o) {
     for (std::size_t k = 0; k < into.mom.size(); ++k) into.mom[k] += o.mom[k];
 }
 
-void HazardMaps::sample(const ParticleSet& p, double t, const Communicator& comm, const CellOwner& owns) {
-    Partial r = accumulate(p, owns);
+void HazardMaps::sample(const ParticleSet& p, double t, const Communicator& comm, const PointOwner& owns) {
+    Partial r = accumulate(p);
     comm.max(r.top);
     comm.max(r.any);
-    comm.sum(r.vol);
-    comm.sum(r.mom);
-    comm.sum(r.wt);
+    if (s_.method == DepthMethod::KernelSurface) {
+        surfaces(p, r, comm, owns);
+    } else {
+        comm.sum(r.vol);
+        comm.sum(r.mom);
+        comm.sum(r.wt);
+    }
     update(r, t);
 }
 

@@ -93,20 +93,30 @@ struct MapSettings {
     DepthMethod method = DepthMethod::KernelSurface;
 };
 
-// The kernel surface along the vertical through (x, y) from `ground` up
-// (DepthMethod::KernelSurface above), over the particles `candidates` of `p`
-// (fluid and boundary; those beyond the kernel's support are skipped), in
-// levels `dz` apart; `flat`: a 2D model (distances in x-z). Also the fluid's
-// kernel-weighted velocity below the surface and that weight (0: dry).
+// Which rank evaluates a point: the one whose part holds it (several ranks
+// may share one vertical: a 2D model's parts are cut in x and z); empty:
+// this rank, every point (one rank).
+using PointOwner = std::function<bool(double x, double y, double z)>;
+
+// The kernel surface along verticals (DepthMethod::KernelSurface above).
+// Column c is the vertical through (x, y) from `ground` up (NaN: none);
+// `candidates(c, out)` gives the particles of `p` (locals and ghosts, fluid
+// and boundary) within the kernel's support of it horizontally. Levels are
+// `dz` apart; `flat`: a 2D model (distances in x-z). Each level is evaluated
+// by the rank that owns its point, with its ghosts, and the first crossing
+// below 1/2 over all ranks is the surface (collective; every rank gets the
+// same). Also the fluid's kernel-weighted velocity below the surface and
+// that weight (0: dry).
+struct Column {
+    double x, y, ground;
+};
 struct ColumnSurface {
     double depth = 0, vx = 0, vy = 0, vz = 0, weight = 0;
 };
-ColumnSurface kernel_surface(const ParticleSet& p, const std::vector<std::uint32_t>& candidates, double x, double y,
-                             double ground, const CubicSplineKernel& W, bool flat, double dz);
-
-// Which map cells this rank evaluates with the kernel surface (the rank
-// whose part holds the cell's centre); empty: every cell (one rank).
-using CellOwner = std::function<bool(double x, double y)>;
+std::vector<ColumnSurface> kernel_surfaces(const ParticleSet& p, const std::vector<Column>& columns,
+                                           const std::function<void(std::size_t, std::vector<std::uint32_t>&)>& candidates,
+                                           const CubicSplineKernel& W, bool flat, double dz, const Communicator& comm,
+                                           const PointOwner& owns);
 
 class HazardMaps {
 public:
@@ -115,18 +125,20 @@ public:
     // One sample at time t (collective): the local particles (and, for the
     // kernel surface, the ghosts: call Simulation::refresh_neighbours()
     // first), then the reductions.
-    void sample(const ParticleSet& p, double t, const Communicator& comm, const CellOwner& owns = {});
+    void sample(const ParticleSet& p, double t, const Communicator& comm, const PointOwner& owns = {});
 
     // What one rank's particles give, before the reduction: per cell the
-    // depth (ColumnVolume: the fluid volume over the open area; KernelSurface:
-    // the surface above the ground in the cells this rank owns, 0 elsewhere),
-    // the water's momentum and its weight (2 + 1 per cell), the highest fluid
-    // top (-inf: none); `any` (boundary or fluid, 1/0) marks the cells of the
-    // model.
+    // depth (ColumnVolume: the fluid volume over the open area), the water's
+    // momentum and its weight (2 + 1 per cell), the highest fluid top (-inf:
+    // none); `any` (boundary or fluid, 1/0) marks the cells of the model.
+    // For the kernel surface, whose columns need every rank at once, vol,
+    // mom and wt are left 0: sample() and surfaces() fill them.
     struct Partial {
         std::vector<double> vol, mom, wt, top, any;
     };
-    Partial accumulate(const ParticleSet& p, const CellOwner& owns = {}) const;
+    Partial accumulate(const ParticleSet& p) const;
+    // The kernel surface of every cell, into a (reduced) partial: collective.
+    void surfaces(const ParticleSet& p, Partial& into, const Communicator& comm, const PointOwner& owns = {}) const;
     // Combines partials the way the reduction does (for tests: a model split
     // over "ranks" by hand must give the maps of the whole).
     static void combine(Partial& into, const Partial& other);

@@ -139,9 +139,9 @@ void HazardRecorder::sample(Simulation& sim, bool now) {
     auto neighbours = [&] {  // ghosts, where there are any
         if (!comm_.serial() || cfg_.is_periodic[0] || cfg_.is_periodic[1] || cfg_.is_periodic[2]) refresh();
     };
-    CellOwner owns;
+    PointOwner owns;
     if (!comm_.serial())
-        owns = [&sim, rank = comm_.rank()](double x, double y) { return sim.decomposition().owner(x, y, 0.0) == rank; };
+        owns = [&sim, rank = comm_.rank()](double x, double y, double z) { return sim.decomposition().owner(x, y, z) == rank; };
 
     // Maps and forces: every hazard.every (0 or not given: every step).
     if ((maps_ || forces_) && due(hazard_clock_, t, dt, first, now)) {

@@ -98,35 +98,38 @@ std::vector<Probe> read_probes(const std::filesystem::path& file) {
 }
 
 std::vector<ProbeSample> sample_probes(const ParticleSet& p, const std::vector<Probe>& at, double radius, double d0,
-                                       int dimensions, const Communicator& comm,
-                                       const std::function<bool(double, double)>& owns) {
+                                       int dimensions, const Communicator& comm, const PointOwner& owns) {
     const std::size_t m = at.size();
     const bool flat = dimensions == 2;
     const CubicSplineKernel W(0.5 * radius, flat ? 2 : 3);
     const double r2 = radius * radius;
-    std::vector<double> out(5 * m, 0.0);  // depth, vx, vy, vz, wet per gauge
-    std::vector<std::uint32_t> cand;
-    for (std::size_t k = 0; k < m; ++k) {
-        if (owns && !owns(at[k].x, at[k].y)) continue;
-        cand.clear();
-        double lo = std::numeric_limits<double>::infinity();
+    constexpr double kInf = std::numeric_limits<double>::infinity();
+    // Each gauge's column: its particles, then its ground (over every rank).
+    std::vector<std::vector<std::uint32_t>> cand(m);
+    std::vector<double> lo(m, kInf), zb(m, -kInf);
+    for (std::size_t k = 0; k < m; ++k)
         for (std::size_t i = 0; i < p.size(); ++i) {
             const double dx = p.x[i] - at[k].x, dy = flat ? 0.0 : p.y[i] - at[k].y;
             if (dx * dx + dy * dy >= r2) continue;
-            cand.push_back(static_cast<std::uint32_t>(i));
-            if (p.kind[i] == kFluid) lo = std::min(lo, p.z[i]);
+            cand[k].push_back(static_cast<std::uint32_t>(i));
+            if (p.kind[i] == kFluid) lo[k] = std::min(lo[k], p.z[i]);
         }
-        if (!std::isfinite(lo)) continue;  // no fluid over the point
-        double zb = -std::numeric_limits<double>::infinity();
-        for (auto i : cand)
-            if (p.kind[i] == kBoundary && p.z[i] < lo) zb = std::max(zb, p.z[i]);
-        const double ground = std::isfinite(zb) ? zb + 0.5 * d0 : lo - 0.5 * d0;
-        const ColumnSurface s = kernel_surface(p, cand, at[k].x, at[k].y, ground, W, flat, 0.25 * d0);
-        out[5 * k] = s.depth, out[5 * k + 1] = s.vx, out[5 * k + 2] = s.vy, out[5 * k + 3] = s.vz;
+    comm.min(lo);
+    for (std::size_t k = 0; k < m; ++k)
+        for (auto i : cand[k])
+            if (p.kind[i] == kBoundary && p.z[i] < lo[k]) zb[k] = std::max(zb[k], p.z[i]);
+    comm.max(zb);
+    std::vector<Column> cols(m);
+    for (std::size_t k = 0; k < m; ++k) {
+        const double ground = !std::isfinite(lo[k]) ? std::numeric_limits<double>::quiet_NaN()  // no water
+                              : std::isfinite(zb[k]) ? zb[k] + 0.5 * d0
+                                                     : lo[k] - 0.5 * d0;
+        cols[k] = {at[k].x, at[k].y, ground};
     }
-    comm.sum(out);
+    const auto s = kernel_surfaces(
+        p, cols, [&](std::size_t k, std::vector<std::uint32_t>& out) { out = cand[k]; }, W, flat, 0.25 * d0, comm, owns);
     std::vector<ProbeSample> r(m);
-    for (std::size_t k = 0; k < m; ++k) r[k] = {out[5 * k], out[5 * k + 1], out[5 * k + 2], out[5 * k + 3]};
+    for (std::size_t k = 0; k < m; ++k) r[k] = {s[k].depth, s[k].vx, s[k].vy, s[k].vz};
     return r;
 }
 

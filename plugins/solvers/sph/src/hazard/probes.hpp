@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "hazard/hazard_maps.hpp"
 #include "parallel/communicator.hpp"
 #include "simulation/particle_set.hpp"
 
@@ -45,13 +46,12 @@ struct ProbeSample {
 // the highest boundary particle under the column's lowest fluid particle (its
 // z + d0/2), or the fluid's bottom where there is none. Velocity: the fluid's
 // kernel-weighted mean below the surface. Over locals and ghosts (call
-// Simulation::refresh_neighbours() first on several ranks); each gauge is
-// evaluated by the rank that `owns` its point (empty: this one) and the
-// results are summed over the ranks (collective; every rank gets them), so
-// they do not depend on how the particles are split.
+// Simulation::refresh_neighbours() first on several ranks); each level of a
+// gauge's vertical is evaluated by the rank that `owns` its point (empty:
+// this one), and the results are combined over the ranks (collective; every
+// rank gets them), so they do not depend on how the particles are split.
 std::vector<ProbeSample> sample_probes(const ParticleSet& p, const std::vector<Probe>& at, double radius, double d0,
-                                       int dimensions, const Communicator& comm,
-                                       const std::function<bool(double, double)>& owns = {});
+                                       int dimensions, const Communicator& comm, const PointOwner& owns = {});
 ProbeSample sample_probe(const ParticleSet& p, const Probe& at, double radius, double d0, int dimensions = 3);
 
 }  // namespace cmd::sph
