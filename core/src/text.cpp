@@ -15,4 +15,14 @@ std::string to_text(double v, int significant) { return fmt::format("{:.{}g}", v
 
 std::string to_fixed(double v, int decimals) { return fmt::format("{:.{}f}", v, decimals); }
 
+std::string with_commas(unsigned long long n) {
+    const std::string s = std::to_string(n);
+    std::string out;
+    for (std::size_t i = 0; i < s.size(); ++i) {
+        if (i > 0 && (s.size() - i) % 3 == 0) out += ',';
+        out += s[i];
+    }
+    return out;
+}
+
 }  // namespace cmd

@@ -44,3 +44,11 @@ TEST(Text, ToFixedIsPrintfsFixedForm) {
         }
     }
 }
+
+TEST(Text, WithCommasGroupsThousands) {
+    EXPECT_EQ(with_commas(0), "0");
+    EXPECT_EQ(with_commas(999), "999");
+    EXPECT_EQ(with_commas(1000), "1,000");
+    EXPECT_EQ(with_commas(1234567), "1,234,567");
+    EXPECT_EQ(with_commas(1000000000ULL), "1,000,000,000");
+}

@@ -21,4 +21,7 @@ std::string to_text(double v, int significant = 6);
 // ("3.140" for decimals = 3).
 std::string to_fixed(double v, int decimals);
 
+// A count with thousands separated by commas ("1,234,567").
+std::string with_commas(unsigned long long n);
+
 }  // namespace cmd

@@ -2,7 +2,7 @@
 # The model builder is a static library so that the unit tests and the
 # benchmark call BoundaryParticleSampler and friends directly; the plugin
 # links it with hidden visibility, so only the CMD_PLUGIN aliases are seen.
-add_library(cmd_particles_model STATIC particle_city_model.cpp)
+add_library(cmd_particles_model STATIC particle_city_model.cpp transect.cpp)
 target_link_libraries(cmd_particles_model PUBLIC cmdhub::core)
 target_include_directories(cmd_particles_model PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 set_target_properties(cmd_particles_model PROPERTIES POSITION_INDEPENDENT_CODE ON

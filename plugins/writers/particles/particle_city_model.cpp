@@ -1,5 +1,7 @@
 #include "particle_city_model.hpp"
 
+#include "cmdhub/text.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -16,12 +18,7 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 // (a 10 km wall at d0 = 1 cm), not a city.
 constexpr double kMaxLayers = 1e6;
 
-std::string num(double v) {
-    std::ostringstream o;
-    o.precision(10);
-    o << v;
-    return o.str();
-}
+std::string num(double v) { return to_text(v, 10); }
 
 std::string bounds_text(const GridSpec& s) { return Extent{s.x0, s.y0, s.x1(), s.y1()}.text(); }
 

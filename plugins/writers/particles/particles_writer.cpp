@@ -13,25 +13,15 @@
 #include "cmdhub/particle_file.hpp"
 #include "cmdhub/plugin.hpp"
 #include "cmdhub/report.hpp"
+#include "cmdhub/cmd_file.hpp"
+#include "cmdhub/text.hpp"
 #include "particle_city_model.hpp"
+#include "transect.hpp"
 
 namespace cmd::particles {
 namespace {
 
-std::string with_commas(std::size_t n) {
-    std::string s = std::to_string(n), out;
-    for (std::size_t i = 0; i < s.size(); ++i) {
-        if (i > 0 && (s.size() - i) % 3 == 0) out += ',';
-        out += s[i];
-    }
-    return out;
-}
-
-std::string fixed(double v, int digits) {
-    char buf[64];
-    std::snprintf(buf, sizeof buf, "%.*f", digits, v);
-    return buf;
-}
+// The summary's lengths and volumes, on the core's formatting (cmdhub/text.hpp).
 
 constexpr std::size_t kMaxParticles = 1000000000;  // 10^9: about 60 GB with the write buffer
 
@@ -41,11 +31,11 @@ int length_digits(double d0) { return std::clamp(static_cast<int>(std::ceil(-std
 std::string significant(double v) {
     const double a = std::abs(v);
     const int d = a > 0 ? std::clamp(3 - static_cast<int>(std::floor(std::log10(a))), 0, 9) : 0;
-    return fixed(v, d);
+    return to_fixed(v, d);
 }
 std::string range(double lo, double hi, int digits, const std::string& unit) {
-    if (fixed(lo, digits) == fixed(hi, digits)) return fixed(lo, digits) + unit;
-    return fixed(lo, digits) + " .. " + fixed(hi, digits) + unit;
+    if (to_fixed(lo, digits) == to_fixed(hi, digits)) return to_fixed(lo, digits) + unit;
+    return to_fixed(lo, digits) + " .. " + to_fixed(hi, digits) + unit;
 }
 
 }  // namespace
@@ -53,9 +43,14 @@ std::string range(double lo, double hi, int digits, const std::string& unit) {
 class ParticlesWriter : public Writer {
 public:
     void declare_options(OptionSet& o) override {
-        o.add("d0", "particle spacing d0, m (0: the elevation grid's cell size)", d0_, 0.0);
+        o.add("d0", "particle spacing d0, m; not given: the elevation grid's cell size", d0_);
         o.add("n0", "boundary thickness in particle layers (paper: 2)", n0_, 2);
-        o.add("extent", "xmin,ymin,xmax,ymax of the model, m (default: the whole elevation grid)", extent_, {});
+        o.add("extent", "xmin,ymin,xmax,ymax of the model, m; not given: the whole elevation grid", extent_);
+        o.add("transect",
+              "x0,y0,x1,y1: a 2D x-z model along the line from (x0, y0) to (x1, y1) of the elevation grid instead of "
+              "the 3D model (x = distance along the line, y = 0; run it with sph.dimensions = 2); fluid boxes stay in "
+              "map coordinates; also writes OUTPUT's .transect.cmd.h5, the line's ground for the solver's hazard.grid",
+              transect_);
         o.add_repeatable("fluid-box",
                          "xmin,ymin,xmax,ymax,surface_z: water up to elevation surface_z over the box",
                          fluid_boxes_);
@@ -71,8 +66,8 @@ public:
               "standing outside the extent (their inner faces on its edges), so that water stays in; beyond the paper",
               walls_, "");
         o.add("wall-top",
-              "elevation of the walls' top, m (0: the highest water surface of the fluid regions plus 2 d0)",
-              wall_top_, 0.0);
+              "elevation of the walls' top, m; not given: the highest water surface of the fluid regions plus 2 d0",
+              wall_top_);
     }
 
 private:
@@ -80,25 +75,30 @@ private:
         Stopwatch clock;
         if (n0_ < 1 || n0_ > 1000)
             throw OptionError("particles.n0: the boundary thickness must be 1 .. 1000 layers, not " + std::to_string(n0_));
-        if (d0_ < 0) throw OptionError("particles.d0: must be positive, not " + fixed(d0_, 6));
-        double d0 = d0_;
-        if (d0 == 0) {
+        if (d0_ && !(*d0_ > 0)) throw OptionError("particles.d0: must be positive, not " + to_text(*d0_));
+        double d0 = d0_.value_or(0.0);
+        if (!d0_) {
             // Default: the particle lattice is the elevation grid itself.
             auto it = data.grids.find("elevation");
             if (it != data.grids.end()) {
                 const GridSpec& s = it->second.spec;
                 if (std::abs(s.dx - s.dy) > 1e-9 * s.dx)
                     throw OptionError("particles.d0: not given, and the elevation grid's cells are not square (" +
-                                      fixed(s.dx, 6) + " x " + fixed(s.dy, 6) + " m); give --particles.d0");
+                                      to_fixed(s.dx, 6) + " x " + to_fixed(s.dy, 6) + " m); give --particles.d0");
                 d0 = s.dx;
             }
         }
         std::optional<Extent> extent;
-        if (!extent_.empty()) {
-            if (extent_.size() != 4)
+        if (extent_) {
+            if (extent_->size() != 4)
                 throw OptionError("particles.extent: needs four numbers xmin,ymin,xmax,ymax, got " +
-                                  std::to_string(extent_.size()));
-            extent = Extent{extent_[0], extent_[1], extent_[2], extent_[3]};
+                                  std::to_string(extent_->size()));
+            extent = Extent{(*extent_)[0], (*extent_)[1], (*extent_)[2], (*extent_)[3]};
+        }
+        std::optional<Transect> transect;
+        if (transect_) {
+            if (extent_) throw OptionError("particles.transect: give either particles.transect or particles.extent");
+            transect = Transect::parse(*transect_, "particles.transect");
         }
         std::vector<FluidRegion> regions;
         for (const auto& t : fluid_boxes_)
@@ -107,15 +107,23 @@ private:
             regions.push_back(FluidRegion::parse(t, FluidRegion::Form::Depth, "particles.fluid-depth"));
 
         // Every check on options and data happens before anything is written.
-        ModelGrid grid = make_model_grid(data, d0, extent);  // throws for a missing grid or bad d0
+        // A transect: one row of columns along the line, and the fluid boxes
+        // as intervals of it (transect.hpp).
+        ModelGrid grid = transect ? make_transect_grid(data, d0, *transect)
+                                  : make_model_grid(data, d0, extent);  // throws for a missing grid or bad d0
+        if (transect) regions = transect_regions(regions, *transect, d0);
         // The extent as asked and as made (whole d0 columns from its south-west corner).
         const GridSpec& es = data.grids.at("elevation").spec;
-        const Extent asked = extent.value_or(Extent{es.x0, es.y0, es.x1(), es.y1()});
+        const Extent asked = transect ? Extent{0, grid.spec.y0, transect->length(), grid.spec.y1()}
+                                      : extent.value_or(Extent{es.x0, es.y0, es.x1(), es.y1()});
         const Extent made{grid.spec.x0, grid.spec.y0, grid.spec.x1(), grid.spec.y1()};
         std::string walls;
-        double wall_top = wall_top_;
+        double wall_top = wall_top_.value_or(0.0);
         if (!walls_.empty()) {
-            if (wall_top == 0) {
+            if (transect && walls_.find('y') != std::string::npos)
+                throw OptionError("particles.walls: a transect has the sides x- and x+ only (its ends), not '" +
+                                  walls_ + "'");
+            if (!wall_top_) {
                 if (regions.empty())
                     throw OptionError("particles.walls: give particles.wall-top (there is no fluid region to "
                                       "take it from)");
@@ -164,13 +172,17 @@ private:
         boundary.sample(grid, bcount, p, next_id, [&](std::size_t d) { progress.update(static_cast<double>(d)); });
         fluid.sample(grid, regions, fcols, p, next_id,
                      [&](std::size_t d) { progress.update(static_cast<double>(n_boundary + d)); });
+        if (transect) transect_normals(grid, p);  // in the x-z plane, as in 3D
         const double t_model = clock.seconds();
 
         ParticleAttributes attr;
         attr.d0 = d0;
         attr.n0 = n0_;
         attr.smoothing_length = 1.2 * d0;  // paper 2.(2)a: h = 1.2 d0
-        attr.crs_epsg = data.meta.crs_epsg;
+        attr.crs_epsg = transect ? 0 : data.meta.crs_epsg;  // a transect's x-z plane is not the map's
+        const std::filesystem::path transect_grid =
+            std::filesystem::path(output).replace_extension("").string() + ".transect.cmd.h5";
+        if (transect) write_cmd_file(transect_grid_dataset(grid, *transect, data.meta.crs_epsg), transect_grid);
         write_particle_file(output, p, attr,
                             [&](double share) { progress.update(static_cast<double>(n) * (1.0 + share)); });
         progress.finish();
@@ -196,6 +208,11 @@ private:
         r["fluid_clearance"] = fluid.clearance();
         r["extent"] = {{"xmin", inner.xmin}, {"ymin", inner.ymin}, {"xmax", inner.xmax}, {"ymax", inner.ymax},
                        {"columns_x", grid.i1 - grid.i0}, {"columns_y", grid.j1 - grid.j0}};
+        if (transect)
+            r["transect"] = {{"from", {transect->x0, transect->y0}}, {"to", {transect->x1, transect->y1}},
+                             {"length", transect->length()}, {"columns", grid.i1 - grid.i0},
+                             {"map_crs_epsg", data.meta.crs_epsg}, {"hazard_grid", transect_grid.string()},
+                             {"dimensions", 2}};
         // Where the walls stand (issue 20 item 2): outside the extent, their
         // inner faces on its edges.
         std::string walls_line;
@@ -210,13 +227,13 @@ private:
                 const double outer = lo ? face - t : face + t;
                 faces.push_back({{"side", side}, {"inner_face", face}, {"outer_face", outer}});
                 where += (where.empty() ? "" : ", ") + side + " " + std::string(x ? "x" : "y") + " " +
-                         fixed(std::min(face, outer), length_digits(d0)) + " .. " +
-                         fixed(std::max(face, outer), length_digits(d0));
+                         to_fixed(std::min(face, outer), length_digits(d0)) + " .. " +
+                         to_fixed(std::max(face, outer), length_digits(d0));
             }
             r["walls"] = {{"sides", walls}, {"top", wall_top}, {"thickness_columns", n0_}, {"thickness", t},
                           {"faces", faces}};
             walls_line = "particles: walls outside the extent, " + std::to_string(n0_) + " columns (" +
-                         fixed(t, length_digits(d0)) + " m) thick, top at z = " + fixed(wall_top, length_digits(d0)) +
+                         to_fixed(t, length_digits(d0)) + " m) thick, top at z = " + to_fixed(wall_top, length_digits(d0)) +
                          " m: " + where + " m (inner faces on the extent's edges)";
         }
         // Lengths the d0 lattice rounded (issue 20 item 2): the extent, and
@@ -227,8 +244,8 @@ private:
             if (std::abs(a0 - m0) <= 1e-6 * d0 && std::abs(a1 - m1) <= 1e-6 * d0) return;
             rounded.push_back({{"what", what}, {"asked", {a0, a1}}, {"made", {m0, m1}}});
             const int ldg = length_digits(d0);
-            rounded_text += (rounded_text.empty() ? "" : "; ") + what + " " + fixed(a0, ldg) + " .. " + fixed(a1, ldg) +
-                            " -> " + fixed(m0, ldg) + " .. " + fixed(m1, ldg) + " m";
+            rounded_text += (rounded_text.empty() ? "" : "; ") + what + " " + to_fixed(a0, ldg) + " .. " + to_fixed(a1, ldg) +
+                            " -> " + to_fixed(m0, ldg) + " .. " + to_fixed(m1, ldg) + " m";
         };
         compare("extent x", asked.xmin, asked.xmax, made.xmin, made.xmax);
         compare("extent y", asked.ymin, asked.ymax, made.ymin, made.ymax);
@@ -264,7 +281,7 @@ private:
                 std::string what;
                 auto part = [&](int c, const char* text) {
                     if (!per_code[c]) return;
-                    what += (what.empty() ? "" : " and ") + with_commas(per_code[c]) + " (" + fixed(share(per_code[c]), 1) +
+                    what += (what.empty() ? "" : " and ") + with_commas(per_code[c]) + " (" + to_fixed(share(per_code[c]), 1) +
                             " %) on " + text + " (elevation_source " + std::to_string(c) + ", " +
                             with_commas(wet[c]) + " with fluid)";
                 };
@@ -320,8 +337,8 @@ private:
                                range(dmade_min, dmade_max, ld, " m") + " (" +
                                range(f.layers_min, f.layers_max, 0, " layers") + "); volume asked " +
                                significant(f.volume_asked) + " m3, made " + significant(made) + " m3 (" +
-                               (pct >= 0 ? "+" : "") + fixed(pct, 2) + " %); largest depth difference " +
-                               (f.largest_difference >= 0 ? "+" : "") + fixed(f.largest_difference, ld) + " m";
+                               (pct >= 0 ? "+" : "") + to_fixed(pct, 2) + " %); largest depth difference " +
+                               (f.largest_difference >= 0 ? "+" : "") + to_fixed(f.largest_difference, ld) + " m";
             region_lines.push_back(line);
         }
         r["fluid_regions"] = rj;
@@ -332,29 +349,35 @@ private:
         ctx.report.json["particles"] = r;
 
         ctx.report.say("particles: " + with_commas(n_boundary) + " boundary + " + with_commas(fcols.total) +
-                       " fluid = " + with_commas(n) + " particles (d0 " + fixed(d0, 3) + " m, n0 " +
+                       " fluid = " + with_commas(n) + " particles (d0 " + to_fixed(d0, 3) + " m, n0 " +
                        std::to_string(n0_) + ", " + std::to_string(grid.spec.nx) + " x " +
                        std::to_string(grid.spec.ny) + " columns" + (grid.resampled ? ", resampled" : "") + ")");
+        if (transect)
+            ctx.report.say("particles: a 2D transect from (" + to_text(transect->x0, 10) + ", " +
+                           to_text(transect->y0, 10) + ") to (" + to_text(transect->x1, 10) + ", " +
+                           to_text(transect->y1, 10) + "), " + to_fixed(transect->length(), length_digits(d0)) + " m, " +
+                           with_commas(grid.i1 - grid.i0) + " columns: x = distance along it, y = 0; run it with "
+                           "sph.dimensions = 2 and hazard.grid = " + transect_grid.string());
         for (const auto& w : warnings) ctx.report.say(w);
         if (!walls_line.empty()) ctx.report.say(walls_line);
         if (!rounded_text.empty())
-            ctx.report.say("particles: rounded to whole columns of d0 = " + fixed(d0, length_digits(d0) + 1) +
+            ctx.report.say("particles: rounded to whole columns of d0 = " + to_fixed(d0, length_digits(d0) + 1) +
                            " m: " + rounded_text);
         for (const auto& line : region_lines) ctx.report.say(line);
-        ctx.report.say("particles: bounds x " + fixed(lo[0], 2) + " .. " + fixed(hi[0], 2) + ", y " +
-                       fixed(lo[1], 2) + " .. " + fixed(hi[1], 2) + ", z " + fixed(lo[2], 2) + " .. " +
-                       fixed(hi[2], 2) + " m");
-        ctx.report.say("particles: peak memory " + fixed(static_cast<double>(peak) / (1024.0 * 1024.0), 1) +
-                       " MiB, " + fixed(t_total, 2) + " s");
+        ctx.report.say("particles: bounds x " + to_fixed(lo[0], 2) + " .. " + to_fixed(hi[0], 2) + ", y " +
+                       to_fixed(lo[1], 2) + " .. " + to_fixed(hi[1], 2) + ", z " + to_fixed(lo[2], 2) + " .. " +
+                       to_fixed(hi[2], 2) + " m");
+        ctx.report.say("particles: peak memory " + to_fixed(static_cast<double>(peak) / (1024.0 * 1024.0), 1) +
+                       " MiB, " + to_fixed(t_total, 2) + " s");
     }
 
-    double d0_ = 0;
+    std::optional<double> d0_;
     int n0_ = 2;
-    std::vector<double> extent_;
+    std::optional<std::vector<double>> extent_, transect_;
     std::vector<std::string> fluid_boxes_, fluid_depths_;
     double clearance_ = 0.5;
     std::string walls_;
-    double wall_top_ = 0;
+    std::optional<double> wall_top_;
 };
 
 }  // namespace cmd::particles

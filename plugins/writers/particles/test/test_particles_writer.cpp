@@ -9,6 +9,7 @@
 #include <set>
 #include <tuple>
 
+#include "cmdhub/cmd_file.hpp"
 #include "particle_test_support.hpp"
 
 using pt::Options;
@@ -943,4 +944,112 @@ TEST(ParticlesWriterSource, WarnsOnInventedGroundAndRefusesNoData) {
     bad.grids["elevation_source"].at(1, 1) = 7.0f;
     EXPECT_NE(pt::write_error(bad, {{"d0", "1"}}, pt::scratch("source_bad.h5")).find("a code other than 0 .. 4"),
               std::string::npos);
+}
+
+// Issue 17 item 4: a 2D x-z model along a line of the elevation grid. A
+// slope z = 0.1 x with a 5 m building (id 3) on it, the line from (2, 2) to
+// (30, 30) (39.6 m, 79 columns of 0.5 m), water up to z = 2 m over the box
+// 0,0,12,12 (map coordinates). The model: every particle at y = 0; column i
+// at s = (i + 1/2) d0 has its top boundary particle d0/2 below the solid
+// surface Z(x(s), y(s)) (+ 5 m in the building), normals in the x-z plane;
+// fluid only where the line is in the box (s <= 10 sqrt 2 = 14.14 m) and
+// below the surface; the line's ground as a CMD grid of one row beside it.
+TEST(ParticlesWriter, TransectIsAnXZModelAlongTheLine) {
+    const double d = 1.0, d0 = 0.5;
+    cmd::GridLayer z("elevation", pt::spec(40, 40, d), 0.0f), h("building_height", pt::spec(40, 40, d), 0.0f),
+        id("building_id", pt::spec(40, 40, d), 0.0f);
+    for (std::size_t j = 0; j < 40; ++j)
+        for (std::size_t i = 0; i < 40; ++i) {
+            z.at(i, j) = static_cast<float>(0.1 * z.spec.xc(i));
+            if (i >= 20 && i < 24 && j >= 18 && j < 26) h.at(i, j) = 5.0f, id.at(i, j) = 3.0f;
+        }
+    const auto data = pt::city(z, h, &id);
+    auto run = pt::run_writer(data, {{"d0", "0.5"}, {"transect", "2,2,30,30"}, {"fluid-box", "0,0,12,12,2.0"}},
+                              "transect.h5");
+    const double L = std::hypot(28.0, 28.0), c = 1 / std::sqrt(2.0);
+    const auto n = static_cast<std::size_t>(std::floor(L / d0));
+    EXPECT_EQ(run.report["particles"]["transect"]["columns"].get<std::size_t>(), n);
+    EXPECT_NEAR(run.report["particles"]["transect"]["length"].get<double>(), L, 1e-9);
+    EXPECT_EQ(run.attr.crs_epsg, 0) << "the model's plane is not the map's";
+    ASSERT_TRUE(run.p.has_normals());
+    // The solid surface at s, as the writer samples it (bilinear elevation, nearest building).
+    auto surface = [&](double s) {
+        const double x = 2 + s * c, y = 2 + s * c;
+        const auto i = static_cast<std::size_t>(std::floor(x)), j = static_cast<std::size_t>(std::floor(y));
+        const double ground = 0.1 * std::clamp(x, 0.5, 39.5);
+        return ground + h.at(i, j);
+    };
+    std::vector<double> top(n, -1e9);
+    std::size_t fluid = 0, boundary = 0, building = 0;
+    for (std::size_t q = 0; q < run.p.size(); ++q) {
+        ASSERT_EQ(run.p.y[q], 0.0);
+        const double s = run.p.x[q];
+        const auto i = static_cast<std::size_t>(std::floor(s / d0));
+        ASSERT_LT(i, n);
+        EXPECT_NEAR(s, (static_cast<double>(i) + 0.5) * d0, 1e-9);
+        if (run.p.kind[q] == cmd::kFluid) {
+            ++fluid;
+            EXPECT_LT(s, 10 * std::sqrt(2.0)) << "fluid only where the line is in the box";
+            EXPECT_LE(run.p.z[q], 2.0 - 0.5 * d0 + 1e-9);
+            EXPECT_GE(run.p.z[q], surface(s) + 0.5 * d0 - 1e-9);
+            continue;
+        }
+        ++boundary;
+        building += run.p.group[q] == 3;
+        top[i] = std::max(top[i], run.p.z[q]);
+        EXPECT_EQ(run.p.normal_y[q], 0.0) << "normals in the x-z plane";
+        const double nx = run.p.normal_x[q], nz = run.p.normal_z[q];
+        EXPECT_GT(std::hypot(nx, nz), 0.0) << "a boundary particle without a normal at s = " << s;
+        // Its image point p + n lies on the solid's surface: at or above the
+        // top of the column it is in (or, on a column's side, of a neighbour).
+        const double xs = s + nx, zs = run.p.z[q] + nz;
+        if (std::abs(std::remainder(xs, d0)) > 1e-9) {  // on a column's top
+            const auto k = static_cast<std::size_t>(std::floor(xs / d0));
+            EXPECT_NEAR(zs, surface((static_cast<double>(k) + 0.5) * d0), 1e-6) << "s = " << s << " z " << run.p.z[q];
+        } else {  // on the side between two columns: between their tops
+            const double k = std::round(xs / d0);
+            const double a = surface((k - 0.5) * d0), b = surface((k + 0.5) * d0);
+            EXPECT_GE(zs, std::min(a, b) - 1e-6) << "s = " << s << " z " << run.p.z[q];
+            EXPECT_LE(zs, std::max(a, b) + 1e-6) << "s = " << s << " z " << run.p.z[q];
+        }
+    }
+    EXPECT_GT(fluid, 0u);
+    EXPECT_GT(building, 0u) << "the line crosses building 3";
+    for (std::size_t i = 0; i < n; ++i)
+        EXPECT_NEAR(top[i], surface((static_cast<double>(i) + 0.5) * d0) - 0.5 * d0, 1e-5) << "column " << i;
+    // The ground of the line for the solver's hazard.grid.
+    const std::filesystem::path g = std::filesystem::path(run.file).replace_extension("").string() + ".transect.cmd.h5";
+    ASSERT_TRUE(std::filesystem::exists(g));
+    const cmd::Dataset t = cmd::read_cmd_file(g);
+    const auto& e = t.grids.at("elevation");
+    EXPECT_EQ(e.spec.nx, n);
+    EXPECT_EQ(e.spec.ny, 1u);
+    EXPECT_NEAR(e.spec.y0, -0.5 * d0, 1e-12);
+    for (std::size_t i = 0; i < n; ++i) {
+        const double s = (static_cast<double>(i) + 0.5) * d0;
+        EXPECT_NEAR(e.at(i, 0) + t.grids.at("building_height").at(i, 0), surface(s), 1e-5) << i;
+    }
+    // Errors: one line each.
+    EXPECT_NE(pt::write_error(data, {{"d0", "0.5"}, {"transect", "2,2,30,30"}, {"extent", "0,0,10,10"}},
+                              pt::scratch("t1.h5"))
+                  .find("give either particles.transect or particles.extent"),
+              std::string::npos);
+    EXPECT_NE(pt::write_error(data, {{"d0", "0.5"}, {"transect", "2,2,30,30"}, {"walls", "y-"}, {"wall-top", "9"}},
+                              pt::scratch("t2.h5"))
+                  .find("a transect has the sides x- and x+ only"),
+              std::string::npos);
+    EXPECT_NE(pt::write_error(data, {{"d0", "0.5"}, {"transect", "2,2,50,30"}}, pt::scratch("t3.h5")).find("leaves grid"),
+              std::string::npos);
+    EXPECT_NE(pt::write_error(data, {{"d0", "0.5"}, {"transect", "2,2,2,2"}}, pt::scratch("t4.h5")).find("same point"),
+              std::string::npos);
+}
+
+// Issue 15 item 4: d0, extent and wall-top are "not given" rather than 0: a
+// given 0 is an error, not the default.
+TEST(ParticlesWriter, D0ZeroIsAnErrorNotTheDefault) {
+    cmd::GridLayer z("elevation", pt::spec(10, 10, 1.0), 0.0f), h("building_height", pt::spec(10, 10, 1.0), 0.0f);
+    EXPECT_NE(pt::write_error(pt::city(z, h), {{"d0", "0"}}, pt::scratch("d0zero.h5")).find("particles.d0: must be positive"),
+              std::string::npos);
+    auto run = pt::run_writer(pt::city(z, h), {}, "d0default.h5");
+    EXPECT_EQ(run.attr.d0, 1.0) << "not given: the grid's cell";
 }

@@ -3,34 +3,27 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <sstream>
+
+#include "cmdhub/text.hpp"
 
 namespace cmd::sph {
 
 std::string hms(double s) {
-    char b[32];
     if (!std::isfinite(s) || s < 0) return "?";
-    if (s < 120) std::snprintf(b, sizeof b, "%.0f s", s);
-    else if (s < 7200) std::snprintf(b, sizeof b, "%.1f min", s / 60);
-    else std::snprintf(b, sizeof b, "%.1f h", s / 3600);
-    return b;
+    return Progress::duration_text(s);
 }
 
 std::string progress_line(const Simulation& sim, double end, double wall, std::int64_t steps_done) {
     const double rate = static_cast<double>(steps_done) / wall;
     const double left = (end - sim.time()) / sim.dt() / rate;
-    char b[400];
-    std::snprintf(b, sizeof b,
-                  "sph: step %lld  t = %.4g s  dt = %.3g s  max|v| = %.4g m/s  fluid %zu  "
-                  "boundary %zu  removed %llu  %.1f steps/s  left %s",
-                  static_cast<long long>(sim.step_count()), sim.time(), sim.dt(), sim.max_speed(), sim.fluid_count(),
-                  sim.boundary_count(), static_cast<unsigned long long>(sim.removed_fluid()), rate, hms(left).c_str());
-    std::string line = b;
-    if (sim.comm().size() > 1) {
-        std::snprintf(b, sizeof b, "  ranks %d  R = %.3f  rebalanced %d", sim.comm().size(), sim.balance(),
-                      sim.rebalances());
-        line += b;
-    }
+    std::string line = "sph: step " + std::to_string(sim.step_count()) + "  t = " + to_text(sim.time(), 4) +
+                       " s  dt = " + to_text(sim.dt(), 3) + " s  max|v| = " + to_text(sim.max_speed(), 4) +
+                       " m/s  fluid " + std::to_string(sim.fluid_count()) + "  boundary " +
+                       std::to_string(sim.boundary_count()) + "  removed " + std::to_string(sim.removed_fluid()) +
+                       "  " + to_fixed(rate, 1) + " steps/s  left " + hms(left);
+    if (sim.comm().size() > 1)
+        line += "  ranks " + std::to_string(sim.comm().size()) + "  R = " + to_fixed(sim.balance(), 3) +
+                "  rebalanced " + std::to_string(sim.rebalances());
     return line;
 }
 
@@ -83,15 +76,15 @@ void summarise_run(const Simulation& sim, const RunOutput& out, const HazardReco
         if (f.restarted) j["hazard"]["restart"] = f.hazard_restart;
     }
 
-    std::ostringstream o;
-    o << "sph: " << steps << " steps to t = " << sim.time() << " s in " << hms(wall) << " ("
-      << static_cast<double>(steps) / std::max(wall, 1e-9) << " steps/s, " << pps << " fluid particle-steps/s";
+    std::string o = "sph: " + std::to_string(steps) + " steps to t = " + to_text(sim.time()) + " s in " + hms(wall) +
+                    " (" + to_text(static_cast<double>(steps) / std::max(wall, 1e-9)) + " steps/s, " + to_text(pps) +
+                    " fluid particle-steps/s";
     if (comm.size() > 1)
-        o << " on " << comm.size() << " ranks, " << pps / comm.size() << " per rank; " << sim.rebalances()
-          << " re-balances, R = " << sim.balance();
-    o << "); " << sim.fluid_count() << " fluid, " << sim.boundary_count() << " boundary, " << sim.removed_fluid()
-      << " fluid removed at open sides";
-    report.say(o.str());
+        o += " on " + std::to_string(comm.size()) + " ranks, " + to_text(pps / comm.size()) + " per rank; " +
+             std::to_string(sim.rebalances()) + " re-balances, R = " + to_text(sim.balance());
+    o += "); " + std::to_string(sim.fluid_count()) + " fluid, " + std::to_string(sim.boundary_count()) + " boundary, " +
+         std::to_string(sim.removed_fluid()) + " fluid removed at open sides";
+    report.say(o);
     report.say("sph: " + std::to_string(out.series().size()) + " snapshots, series " + series +
                (out.has_checkpoint() ? ", checkpoint " + checkpoint : std::string()));
     if (hazard.active()) {

@@ -1,9 +1,9 @@
 #pragma once
 // Small pieces the Simulation's source files share (not part of its interface).
-#include <sstream>
 #include <string>
 
 #include "cmdhub/report.hpp"
+#include "cmdhub/text.hpp"
 
 namespace cmd::sph::detail {
 
@@ -20,12 +20,7 @@ private:
 };
 
 // A number in a message, 6 significant digits.
-inline std::string fmt(double v) {
-    std::ostringstream o;
-    o.precision(6);
-    o << v;
-    return o.str();
-}
+inline std::string fmt(double v) { return to_text(v, 6); }
 
 inline const char* const kSide[6] = {"x-", "x+", "y-", "y+", "z-", "z+"};
 inline const char* const kAxis[3] = {"x", "y", "z"};
