@@ -216,6 +216,8 @@ inline HazardDiff compare_hazard_outputs(const std::filesystem::path& a, const s
     csv("gauges.csv", d.gauges);
     csv("building_forces.csv", d.forces);
     csv("building_forces_max.csv", d.forces_max);
+    if (std::filesystem::exists(a / "pressure_sensors.csv") || std::filesystem::exists(b / "pressure_sensors.csv"))
+        csv("pressure_sensors.csv", d.gauges);  // with the gauges' figure
     if (!std::filesystem::exists(a / "hazard.cmd.h5") || !std::filesystem::exists(b / "hazard.cmd.h5")) {
         layout("hazard.cmd.h5: missing");
         return d;

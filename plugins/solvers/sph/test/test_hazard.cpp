@@ -17,6 +17,8 @@
 #include "cmdhub/options.hpp"
 #include "hazard/hazard_maps.hpp"
 #include "hazard/hazard_recorder.hpp"
+#include <nlohmann/json.hpp>
+
 #include "hazard/probes.hpp"
 #include "scheme/cubic_spline_kernel.hpp"
 #include "sph_test_util.hpp"
@@ -403,6 +405,155 @@ TEST(SphHazardLong, DamBreakAgainstRitterFine) {
 #endif
 
 #ifndef SPH_LONG
+// Pressure sensors (issue 16 item 7): a tank at rest (2D, 1 m of water,
+// d0 = 0.05 m), sensors in the water and on the right wall's face, sampled
+// every step (sensors.every not given), to t = 0.5 s, with the wall treatment
+// sph.boundary = DYNAMIC or mdbc. Over t = 0.25 .. 0.5 s the mean fluid
+// pressure at each sensor against rho g depth; the wall particles' pressure
+// at the wall sensor beside it. Bar: 3 % of rho g depth (the tank wall force's
+// bar, the issue's); under mdbc the wall particles carry the fluid's
+// pressure, so theirs is held to the same bar there.
+struct SensorRun {
+    std::vector<double> fluid_err, wall_err;  // mean relative error per sensor over the second half
+    std::size_t lines = 0, steps = 0;
+};
+SensorRun sensors_in_tank(const std::string& boundary) {
+    const double d0 = 0.05, H = 1.0, rho0 = 1000;
+    cmd::sph::TankSpec s;
+    s.d0 = d0;
+    s.nx = s.fx = s.fz = 20;
+    s.nz_wall = 22;
+    s.ny = 0;
+    const fs::path dir = scratch("sensors_" + boundary);
+    std::ofstream(dir / "sensors.csv") << "name,x,y,z\nmiddle,0.5,0,0.5\nwall low,1.0,0,0.25\nwall high,1.0,0,0.75\n";
+    auto cfg = sphtest::make_config({{"sph.dimensions", "2"},
+                                     {"fluid.nu", "1e-6"},
+                                     {"fluid.max-speed", std::to_string(std::sqrt(2 * g * H))},
+                                     {"sph.boundary", boundary},
+                                     {"time.end", "0.5"},
+                                     {"sensors.file", (dir / "sensors.csv").string()}});
+    cmd::sph::StartState st;
+    st.particles = cmd::sph::tank_model(s);
+    st.d0 = d0;
+    cmd::sph::Simulation sim(cfg, std::move(st));
+    cmd::sph::HazardRecorder rec(cfg, cmd::sph::Communicator{});
+    rec.sample(sim);
+    rec.open_series(dir);
+    SensorRun r;
+    while (sim.time() < cfg.end - 0.5 * sim.dt()) {
+        sim.step();
+        rec.sample(sim);
+        ++r.steps;
+    }
+    rec.sample(sim, true);
+    rec.finish(dir);
+    const auto& pts = rec.sensors();
+    r.fluid_err.assign(pts.size(), 0.0), r.wall_err.assign(pts.size(), 0.0);
+    std::vector<int> n(pts.size(), 0);
+    for (std::size_t k = 0; k < rec.sensor_times().size(); ++k) {
+        if (rec.sensor_times()[k] < 0.25) continue;
+        for (std::size_t q = 0; q < pts.size(); ++q) {
+            const double exact = rho0 * g * (H - pts[q].z);
+            r.fluid_err[q] += (rec.sensor_samples()[k][q].fluid - exact) / exact;
+            r.wall_err[q] += (rec.sensor_samples()[k][q].wall - exact) / exact;
+            ++n[q];
+        }
+    }
+    for (std::size_t q = 0; q < pts.size(); ++q) {
+        r.fluid_err[q] /= n[q], r.wall_err[q] /= n[q];
+        std::printf("sph.boundary = %s, sensor '%s' (x %.2f, z %.2f): fluid %+.2f %%, wall particles %+.2f %% of rho g "
+                    "depth, t = 0.25 .. 0.5 s\n",
+                    boundary.c_str(), pts[q].name.c_str(), pts[q].x, pts[q].z, 100 * r.fluid_err[q], 100 * r.wall_err[q]);
+    }
+    std::ifstream f(dir / "pressure_sensors.csv");
+    std::string line;
+    std::getline(f, line);
+    EXPECT_EQ(line, "t,sensor,name,x,y,z,p_fluid,p_wall,wet");
+    while (std::getline(f, line)) ++r.lines;
+    return r;
+}
+
+TEST(SphHazard, PressureSensorsReadHydrostaticPressureEveryStep) {
+    for (const std::string b : {"dynamic", "mdbc"}) {
+        const SensorRun r = sensors_in_tank(b);
+        EXPECT_EQ(r.lines, 3 * (r.steps + 1)) << "every step and the start, three sensors";
+        for (std::size_t q = 0; q < r.fluid_err.size(); ++q) EXPECT_LT(std::abs(r.fluid_err[q]), 0.03) << b << " " << q;
+        if (b == "mdbc")
+            for (std::size_t q = 1; q < r.wall_err.size(); ++q) EXPECT_LT(std::abs(r.wall_err[q]), 0.03) << b << " " << q;
+    }
+}
+
+// Maximum run-up and the inundation limit (issue 17 item 5): still water on
+// a slope. 2D, d0 = 0.05 m: a flat floor for x < 0.5 m, then a slope rising
+// one d0 per column of d0 (45 degrees, a staircase of columns as the
+// particles writer makes it), still water up to S = 0.5 m, hydrostatic, for
+// 0.2 s. Where the water stands still, the run-up is where the still-water
+// level meets the ground: the highest wet column's ground is the last step
+// below S (0.45 m; a column is wet when deeper than d0/2), and the
+// inundation limit is that column's landward edge, x = 0.95 m.
+TEST(SphHazard, RunupOfStillWaterOnASlopeIsTheWaterLevel) {
+    const double d0 = 0.05, S = 0.5;
+    const int ncol = 40, layers = 3;
+    auto ground = [&](int i) { return i < 10 ? 0.0 : (i - 9) * d0; };  // column i's solid surface
+    cmd::ParticleData p;
+    std::uint64_t id = 1;
+    for (int i = -layers; i < ncol + layers; ++i) {
+        const double x = (i + 0.5) * d0;
+        const bool wall = i < 0 || i >= ncol;
+        const double top = wall ? 1.5 : ground(i);
+        const int nb = wall ? static_cast<int>(std::lround(1.5 / d0)) + layers : layers + (i >= 10 ? i - 9 : 0);
+        for (int k = 0; k < nb; ++k) p.push(x, 0, top - (k + 0.5) * d0, cmd::kBoundary, id++, 0);
+        if (wall) continue;
+        for (double z = ground(i) + 0.5 * d0; z < S; z += d0) p.push(x, 0, z, cmd::kFluid, id++, 1);
+    }
+    const fs::path dir = scratch("runup");
+    cmd::Dataset d;
+    d.meta.crs_epsg = 6676;
+    cmd::GridSpec gs;
+    gs.x0 = 0, gs.y0 = -0.5 * d0, gs.dx = gs.dy = d0, gs.nx = ncol, gs.ny = 1;
+    d.grids["elevation"] = cmd::GridLayer("elevation", gs, 0.0f);
+    for (int i = 0; i < ncol; ++i) d.grids["elevation"].values[static_cast<std::size_t>(i)] = static_cast<float>(ground(i));
+    cmd::write_cmd_file(d, dir / "slope.cmd.h5");
+    auto cfg = sphtest::make_config({{"sph.dimensions", "2"},
+                                     {"fluid.nu", "1e-6"},
+                                     {"fluid.max-speed", std::to_string(std::sqrt(2 * g * S))},
+                                     {"time.end", "0.2"},
+                                     {"hazard.every", "0.01"},
+                                     {"hazard.grid", (dir / "slope.cmd.h5").string()}});
+    cmd::sph::StartState st;
+    st.particles = std::move(p);
+    st.d0 = d0;
+    cmd::sph::Simulation sim(cfg, std::move(st));
+    cmd::sph::HazardRecorder rec(cfg, cmd::sph::Communicator{});
+    rec.sample(sim);
+    while (sim.time() < cfg.end - 0.5 * sim.dt()) {
+        sim.step();
+        rec.sample(sim);
+    }
+    rec.sample(sim, true);
+    rec.finish(dir);
+    const auto& up = rec.maps()->max_runup();
+    ASSERT_TRUE(up.found);
+    std::printf("still water at %.3f m on the slope: maximum run-up %.4f m at x = %.3f m (t = %.3f s)\n", S, up.height,
+                up.x, up.time);
+    EXPECT_NEAR(up.height, 0.45, 1e-6) << "the last step below the water level (a float grid)";
+    EXPECT_NEAR(up.x, 0.925, 1e-9);
+    // The inundation limit: the wet cells' edge facing dry ones of the model, at x = 0.95 m.
+    const cmd::ShapeLayer L = rec.maps()->inundation_limit();
+    ASSERT_EQ(L.features.size(), 1u);
+    for (const auto& q : L.features[0].parts[0]) EXPECT_NEAR(q.x, 0.95, 1e-9);
+    const cmd::Dataset h = cmd::read_cmd_file(dir / "hazard.cmd.h5");
+    ASSERT_TRUE(h.shapes.count("inundation_limit"));
+    ASSERT_TRUE(h.shapes.count("max_runup"));
+    EXPECT_NEAR(*h.shapes.at("max_runup").features.at(0).get_real("runup_height"), 0.45, 1e-6);
+    std::ifstream gj(dir / "inundation_limit.geojson");
+    nlohmann::json j;
+    gj >> j;
+    EXPECT_EQ(j["crs"]["properties"]["name"], "urn:ogc:def:crs:EPSG::6676");
+    EXPECT_EQ(j["features"][0]["geometry"]["type"], "MultiLineString");
+    EXPECT_EQ(j["features"][1]["properties"]["runup_height"].get<double>(), up.height);
+}
+
 // ---------------------------------------------------------------------------
 // Fast checks.
 

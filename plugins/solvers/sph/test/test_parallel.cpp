@@ -327,11 +327,13 @@ HazardTank hazard_tank(const std::string& dir) {
         const cmd::ShapeLayer b = sphtest::left_wall_footprint(7);
         sphtest::write_tank_grid(dir, c.d0, ts.nx, 6676, &b);
         std::ofstream(fs::path(dir) / "gauges.csv") << "name,x,y\nreservoir,0.3,0\ndownstream,0.9,0\n";
+        std::ofstream(fs::path(dir) / "sensors.csv") << "name,x,y,z\nback wall,0,0,0.2\nfloor,0.5,0,0\n";
     }
     MPI_Barrier(MPI_COMM_WORLD);
     c.keys = {{"sph.dimensions", "2"}, {"fluid.nu", "1e-6"}, {"fluid.max-speed", std::to_string(std::sqrt(2 * 9.81))},
               {"hazard.grid", (fs::path(dir) / "grid.cmd.h5").string()}, {"hazard.forces", "true"},
-              {"probes.file", (fs::path(dir) / "gauges.csv").string()}};
+              {"probes.file", (fs::path(dir) / "gauges.csv").string()},
+              {"sensors.file", (fs::path(dir) / "sensors.csv").string()}};
     return c;
 }
 
@@ -384,9 +386,19 @@ TEST(SphParallel, HazardMapsForcesAndGaugesAsOnOneRank) {
         for (std::size_t k = 0; k < 2; ++k)
             gauge_diff = std::max(gauge_diff, std::abs(hd.gauge_samples()[t][k].depth - hr.gauge_samples()[t][k].depth));
     EXPECT_LT(gauge_diff, 1e-9);
+    ASSERT_EQ(hd.sensor_samples().size(), hr.sensor_samples().size());
+    double sensor_diff = 0;
+    for (std::size_t t = 0; t < hr.sensor_samples().size(); ++t)
+        for (std::size_t k = 0; k < 2; ++k) {
+            const auto &a = hd.sensor_samples()[t][k], &b = hr.sensor_samples()[t][k];
+            sensor_diff = std::max({sensor_diff, std::abs(a.fluid - b.fluid) / std::max(1.0, std::abs(b.fluid)),
+                                    std::abs(a.wall - b.wall) / std::max(1.0, std::abs(b.wall))});
+        }
+    EXPECT_LT(sensor_diff, 1e-9);
     if (r == 0)
         std::printf("hazard on %d ranks vs 1: maps %.1e (%zu cells), peak wall force %.0f N/m, relative difference "
-                    "%.1e, gauges %.1e m\n", P, worst, cells, rf[0].force, force_diff, gauge_diff);
+                    "%.1e, gauges %.1e m, pressure sensors %.1e\n", P, worst, cells, rf[0].force, force_diff, gauge_diff,
+                    sensor_diff);
     MPI_Barrier(MPI_COMM_WORLD);
     if (r == 0) fs::remove_all(fs::path(dir).parent_path());
 }

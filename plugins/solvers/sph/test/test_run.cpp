@@ -73,10 +73,12 @@ KV hazard_keys(const fs::path& dir) {
     const cmd::ShapeLayer b = sphtest::left_wall_footprint(7);
     const fs::path grid = sphtest::write_tank_grid(dir, 0.05, 40, 6676, &b);
     std::ofstream(dir / "gauges.csv") << "name,x,y\nreservoir,0.25,0\nfront,0.8,0\nfar,1.6,0\n";
+    std::ofstream(dir / "sensors.csv") << "name,x,y,z\nback wall,0,0,0.1\nfloor,0.6,0,0\n";
     KV k = dam_keys();
     k.insert(k.end(), {{"time.output-every", "0.05"}, {"hazard.grid", grid.string()}, {"hazard.every", "0.004"},
                        {"hazard.arrival-depth", "0.05"}, {"hazard.forces", "true"},
-                       {"probes.file", (dir / "gauges.csv").string()}, {"probes.every", "0.015"}});
+                       {"probes.file", (dir / "gauges.csv").string()}, {"probes.every", "0.015"},
+                       {"sensors.file", (dir / "sensors.csv").string()}, {"sensors.every", "0.006"}});
     return k;
 }
 
