@@ -53,17 +53,17 @@ inline std::vector<ChannelError> run_channel(bool couette, double d0, double dt,
     const double L = 20, nu = 1.0, v0 = 1.0, F = 0.02;
     const double vref = couette ? v0 : F * L * L / (8 * nu);
     std::vector<std::pair<std::string, std::string>> kv = {
-        {"fluid.rho0", "1000"}, {"fluid.nu", "1"}, {"fluid.max_speed", "1"},
+        {"fluid.rho0", "1000"}, {"fluid.nu", "1"}, {"fluid.max-speed", "1"},
         {"time.dt", std::to_string(dt)}, {"time.end", std::to_string(times.back())},
         {"forces.gravity", "0 0 0"}, {"domain.periodic", "x y"},
-        {"boundary.*.wall_point", "1:0 0 0"}, {"boundary.*.wall_normal", "1:0 0 1"},
-        {"boundary.*.wall_point", "2:0 0 20"}, {"boundary.*.wall_normal", "2:0 0 -1"},
+        {"boundary.*.wall-point", "1:0 0 0"}, {"boundary.*.wall-normal", "1:0 0 1"},
+        {"boundary.*.wall-point", "2:0 0 20"}, {"boundary.*.wall-normal", "2:0 0 -1"},
     };
-    kv.push_back({"sph.no_slip_beta_max", std::to_string(beta_max)});
-    kv.push_back({"sph.viscosity_lattice_correction", correct ? "true" : "false"});
-    kv.push_back({"sph.viscosity_lattice_sheared", sheared ? "true" : "false"});
+    kv.push_back({"sph.no-slip-beta-max", std::to_string(beta_max)});
+    kv.push_back({"sph.viscosity-lattice-correction", correct ? "true" : "false"});
+    kv.push_back({"sph.viscosity-lattice-sheared", sheared ? "true" : "false"});
     if (couette) kv.push_back({"boundary.*.velocity", "2:1 0 0"});
-    else kv.push_back({"forces.body_force", "0.02 0 0"});
+    else kv.push_back({"forces.body-force", "0.02 0 0"});
     auto cfg = make_config(kv);
     cmd::sph::StartState start;
     start.particles = cmd::sph::channel_model(d0, L, nxy, nxy, 3);
@@ -139,9 +139,8 @@ inline cmd::ShapeLayer left_wall_footprint(std::int64_t id) {
 
 // A CMD file with an elevation grid of cells d0 over the tank interior
 // (x 0 .. nx d0, one row around y = 0 for a 2D model). tank_model's top floor
-// layer is at z = -d0/2, which is where the particles writer puts the top
-// boundary layer for a ground elevation z: so elevation = -d0/2, and the
-// solid surface the water rests on is z = 0.
+// layer is at z = -d0/2, so the solid surface the water rests on is z = 0:
+// elevation 0, as the particles writer's schema 2 gives the surface.
 inline std::filesystem::path write_tank_grid(const std::filesystem::path& dir, double d0, int nx, int epsg, const cmd::ShapeLayer* buildings = nullptr) {
     cmd::Dataset d;
     d.meta.crs_epsg = epsg;
@@ -151,7 +150,7 @@ inline std::filesystem::path write_tank_grid(const std::filesystem::path& dir, d
     s.dx = s.dy = d0;
     s.nx = static_cast<std::size_t>(nx);
     s.ny = 1;
-    d.grids["elevation"] = cmd::GridLayer("elevation", s, static_cast<float>(-0.5 * d0));
+    d.grids["elevation"] = cmd::GridLayer("elevation", s, 0.0f);
     if (buildings) d.shapes["buildings"] = *buildings;
     const std::filesystem::path f = dir / "grid.cmd.h5";
     cmd::write_cmd_file(d, f);
@@ -217,6 +216,8 @@ inline HazardDiff compare_hazard_outputs(const std::filesystem::path& a, const s
     csv("gauges.csv", d.gauges);
     csv("building_forces.csv", d.forces);
     csv("building_forces_max.csv", d.forces_max);
+    if (std::filesystem::exists(a / "pressure_sensors.csv") || std::filesystem::exists(b / "pressure_sensors.csv"))
+        csv("pressure_sensors.csv", d.gauges);  // with the gauges' figure
     if (!std::filesystem::exists(a / "hazard.cmd.h5") || !std::filesystem::exists(b / "hazard.cmd.h5")) {
         layout("hazard.cmd.h5: missing");
         return d;

@@ -26,8 +26,8 @@ const char* wall_treatment_name(WallTreatment t) {
 }
 
 WallBoundary::WallBoundary(WallTreatment t, bool no_suction, int dim, const TaitEquationOfState& eos,
-                           const std::array<double, 3>& gravity, double d0, bool gradient, double submerged)
-    : t_(t), no_suction_(no_suction), gradient_(gradient), dim_(dim), d0_(d0), submerged_(submerged), eos_(eos),
+                           const std::array<double, 3>& gravity, double d0, bool gradient)
+    : t_(t), no_suction_(no_suction), gradient_(gradient), dim_(dim), d0_(d0), eos_(eos),
       g_(gravity) {}
 
 void WallBoundary::assign(ParticleSet& p, const CellList& cells, const CubicSplineKernel& kernel) const {
@@ -85,7 +85,6 @@ void WallBoundary::assign_modified(ParticleSet& p, const CellList& cells, const 
                                                         g_[2] * (p.z[i] - p.z[j])));
                 ++M.n;
             });
-            if (M.A(0, 0) < submerged_) continue;  // stays dynamic this evaluation
             assigned_[i] = 1;
             double rho = rho0;
             if (M.n == 0) {

@@ -47,15 +47,11 @@ public:
     // fluid's density gradient (English et al. 2022); otherwise
     // hydrostatically along the normal.
     WallBoundary(WallTreatment t, bool no_suction, int dim, const TaitEquationOfState& eos,
-                 const std::array<double, 3>& gravity, double d0, bool gradient, double submerged = 0);
+                 const std::array<double, 3>& gravity, double d0, bool gradient);
 
     WallTreatment treatment() const { return t_; }
     // Whether boundary particle i's density is assigned here (not integrated):
     // every boundary particle with adami, those with a normal with mdbc.
-    // With mdbc a particle whose ghost node is not submerged (the fluid's
-    // kernel sum there below `submerged`) stays a dynamic boundary particle
-    // for that evaluation: at a contact line or under a thin sheet the
-    // fluid's pressure cannot be interpolated at the ghost node.
     bool assigns(const ParticleSet& p, std::size_t i) const {
         if (t_ == WallTreatment::Dynamic || p.kind[i] == 0) return false;
         if (t_ == WallTreatment::Adami) return true;
@@ -83,7 +79,7 @@ private:
     WallTreatment t_ = WallTreatment::Dynamic;
     bool no_suction_ = false, gradient_ = false;
     int dim_ = 3;
-    double d0_ = 1, submerged_ = 0;
+    double d0_ = 1;
     mutable std::vector<std::uint8_t> assigned_;  // mdbc: per local particle, this evaluation
     TaitEquationOfState eos_;
     std::array<double, 3> g_{0, 0, 0};

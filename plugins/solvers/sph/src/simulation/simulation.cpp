@@ -87,7 +87,7 @@ Simulation::Simulation(const CaseConfig& cfg, StartState start, Communicator com
     // The boundary treatment; mdbc samples the fluid at ghost nodes up to
     // twice the longest normal beyond a boundary particle.
     wall_ = WallBoundary(parse_wall_treatment(cfg_.boundary, "sph.boundary"), cfg_.boundary_no_suction, dim, eos_, g_,
-                         d0_, cfg_.boundary_gradient, cfg_.boundary_submerged);
+                         d0_, cfg_.boundary_gradient);
     if (wall_.treatment() == WallTreatment::Modified) {
         double n2 = 0;
         std::uint64_t boundary = 0, with_normal = 0;
@@ -355,6 +355,11 @@ ParticleData Simulation::particles() const {
     d.kind = take(P.kind); d.id = take(P.id); d.group = take(P.group);
     d.vx = take(P.vx); d.vy = take(P.vy); d.vz = take(P.vz);
     d.density = take(P.rho); d.pressure = take(P.p);
+    // The boundary particles' normals (particle-file schema 2; zero for fluid
+    // and for particles without one), so that snapshots and checkpoints keep them.
+    d.normal_x.assign(n, 0.0); d.normal_y.assign(n, 0.0); d.normal_z.assign(n, 0.0);
+    for (std::size_t i = 0; i < n; ++i)
+        if (P.kind[i] == kBoundary) d.normal_x[i] = P.bnx[i], d.normal_y[i] = P.bny[i], d.normal_z[i] = P.bnz[i];
     return d;
 }
 

@@ -124,10 +124,8 @@ void Simulation::step() {
             }
             compute_rates();
             timed.emplace(times_.integration);
-            if (cfg_.shifting > 0) concentration_gradient();
         }
     }
-    if (cfg_.shifting > 0) shift_particles();
     parts_.clear_ghosts();
     time_ += dt_;
     ++step_;
