@@ -27,6 +27,8 @@ void CaseConfig::declare(OptionSet& s) {
     s.add("fluid.hydrostatic-start", "start with hydrostatic density below each fluid body's top (when gravity is not 0); a boundary particle takes that of its nearest fluid particle's body within 2h, rho0 when no fluid is that near", hydrostatic_start, true);
     s.add("sph.h-factor", "smoothing length h = h-factor d0", h_factor, 1.2);
     s.add("sph.xsph-epsilon", "XSPH epsilon (Monaghan 1989); 0: off", xsph_epsilon, 0.5);
+    s.add("sph.splash-density-band", "a fluid particle whose density leaves rho0 (1 -/+ this) (a splash torn from the water, a particle squeezed against a wall), or that leaves a closed side of the domain box (10 h beyond the model: without neighbours), is removed and counted instead of stopping the run (DualSPHysics' default 700-1300 kg/m^3)", splash_density_band, 0.3);
+    s.add("sph.splash-warning", "say once when the fluid particles removed as splashes exceed this share of the fluid", splash_warning, 0.001);
     s.add("sph.cell-factor", "neighbour cell size = cell-factor h (>= 2)", cell_factor, 2.5);
     s.add("sph.artificial-viscosity", "Monaghan artificial viscosity alpha; 0: off", artificial_viscosity, 0.0);
     s.add("sph.density-diffusion", "delta-SPH density diffusion delta (Molteni & Colagrossi 2009, 0.1 usual); 0: off", density_diffusion, 0.0);
@@ -115,6 +117,8 @@ void CaseConfig::finalize() {
     if (!(gamma >= 1)) bad("fluid.gamma", "must be >= 1");
     if (!(h_factor > 0)) bad("sph.h-factor", "must be > 0");
     if (xsph_epsilon < 0 || xsph_epsilon > 1) bad("sph.xsph-epsilon", "must be in [0, 1]");
+    if (!(splash_density_band > 0 && splash_density_band < 1)) bad("sph.splash-density-band", "must be in (0, 1)");
+    if (!(splash_warning >= 0)) bad("sph.splash-warning", "must be >= 0");
     if (!(cell_factor >= 2)) bad("sph.cell-factor", "must be >= 2 (a cell must hold the kernel support 2h)");
     if (artificial_viscosity < 0) bad("sph.artificial-viscosity", "must be >= 0");
     if (density_diffusion < 0) bad("sph.density-diffusion", "must be >= 0");

@@ -39,6 +39,7 @@ struct CaseConfig {
     bool hydrostatic_start = true;
     // [sph]
     double h_factor = 1.2, xsph_epsilon = 0.5, cell_factor = 2.5;
+    double splash_density_band = 0.3, splash_warning = 0.001;  // sph.splash-*
     double artificial_viscosity = 0, density_diffusion = 0;
     bool density_diffusion_hydrostatic = false;
     int reorder_every = 100;  // 0: never (an asked-for value, not "not given")

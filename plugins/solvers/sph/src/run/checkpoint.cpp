@@ -71,6 +71,7 @@ RunStart load_start(const CaseConfig& cfg, const fs::path& model, const Communic
         s.domain_max = j.at("domain_max").get<std::vector<double>>();
         s.removed_fluid = j.at("removed_fluid").get<std::uint64_t>();
         s.removed_boundary = j.at("removed_boundary").get<std::uint64_t>();
+        s.removed_splash = j.value("removed_splash", std::uint64_t{0});  // checkpoints before splash removal have none
         s.from_checkpoint = true;
         meta.next_snapshot = j.value("next_snapshot", std::int64_t{0});
         meta.next_checkpoint = j.value("next_checkpoint", std::int64_t{1});
@@ -105,6 +106,7 @@ std::string checkpoint_json(const Simulation& sim, const CheckpointRecord& r, co
     j["domain_min"] = std::vector<double>(sim.domain_min().begin(), sim.domain_min().end());
     j["domain_max"] = std::vector<double>(sim.domain_max().begin(), sim.domain_max().end());
     j["removed_fluid"] = sim.removed_fluid();
+    j["removed_splash"] = sim.removed_splash();
     j["removed_boundary"] = sim.removed_boundary();
     j["next_snapshot"] = r.next_snapshot;
     j["next_checkpoint"] = r.next_checkpoint;

@@ -157,6 +157,11 @@ int run_case(const CaseConfig& cfg, const RunPaths& paths, Report& report, const
             fig.particle_steps += sim.fluid_count();
             sim.step();
             if (observer) observer(sim);
+            for (const auto& w : sim.take_run_warnings())
+                if (talk) {
+                    progress.interrupt();
+                    std::cout << "sph: warning: " << w << std::endl;
+                }
             // c0 = 10 max_speed keeps density errors near 1 % only while the flow stays below
             // max_speed (SPEC 10); say once when it does not.
             if (!fig.max_speed_exceeded && !cfg.c0 && sim.max_speed() > *cfg.max_speed) {

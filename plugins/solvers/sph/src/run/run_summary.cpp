@@ -20,6 +20,7 @@ std::string progress_line(const Simulation& sim, double end, double wall, std::i
                        " s  dt = " + to_text(sim.dt(), 3) + " s  max|v| = " + to_text(sim.max_speed(), 4) +
                        " m/s  fluid " + std::to_string(sim.fluid_count()) + "  boundary " +
                        std::to_string(sim.boundary_count()) + "  removed " + std::to_string(sim.removed_fluid()) +
+                       (sim.removed_splash() ? "  splashes " + std::to_string(sim.removed_splash()) : std::string()) +
                        "  " + to_fixed(rate, 1) + " steps/s  left " + hms(left);
     if (sim.comm().size() > 1)
         line += "  ranks " + std::to_string(sim.comm().size()) + "  R = " + to_fixed(sim.balance(), 3) +
@@ -57,6 +58,7 @@ void summarise_run(const Simulation& sim, const RunOutput& out, const HazardReco
     j["communicated_bytes_per_step"] = steps > 0 ? bytes_sent / static_cast<double>(steps) : 0.0;
     j["removed_fluid"] = sim.removed_fluid();
     j["removed_boundary"] = sim.removed_boundary();
+    j["removed_splash"] = sim.removed_splash();
     j["max_speed"] = sim.max_speed();
     j["max_speed_exceeded"] = f.max_speed_exceeded;  // fluid.max-speed was passed at some step
     j["wall_seconds"] = f.total_seconds;
@@ -83,7 +85,8 @@ void summarise_run(const Simulation& sim, const RunOutput& out, const HazardReco
         o += " on " + std::to_string(comm.size()) + " ranks, " + to_text(pps / comm.size()) + " per rank; " +
              std::to_string(sim.rebalances()) + " re-balances, R = " + to_text(sim.balance());
     o += "); " + std::to_string(sim.fluid_count()) + " fluid, " + std::to_string(sim.boundary_count()) + " boundary, " +
-         std::to_string(sim.removed_fluid()) + " fluid removed at open sides";
+         std::to_string(sim.removed_fluid()) + " fluid removed at open sides, " + std::to_string(sim.removed_splash()) +
+         " as splashes";
     report.say(o);
     report.say("sph: " + std::to_string(out.series().size()) + " snapshots, series " + series +
                (out.has_checkpoint() ? ", checkpoint " + checkpoint : std::string()));

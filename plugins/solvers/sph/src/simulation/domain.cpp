@@ -15,6 +15,30 @@ using detail::kSide;
 void Simulation::wrap_and_remove() {
     const std::size_t n = parts_.n_local;
     std::vector<std::uint8_t> keep;
+    // Splashes (issue 16 item 5): a fluid particle whose density left the band
+    // around rho0, or that is beyond a closed side of the domain box without
+    // neighbours (it felt none in the last evaluation: its rates are gravity
+    // and the body force alone), is removed and counted rather than stopping
+    // the run. Water with neighbours beyond a closed side (a set-up that lets
+    // it fall out) and a non-finite state stay faults (check_faults).
+    const double rho_lo = cfg_.rho0 * (1 - cfg_.splash_density_band), rho_hi = cfg_.rho0 * (1 + cfg_.splash_density_band);
+    const bool rates = ax_.size() >= n && drho_.size() >= n;
+    for (std::size_t i = 0; i < n; ++i) {
+        if (parts_.kind[i] != kFluid || !std::isfinite(parts_.x[i]) || !std::isfinite(parts_.y[i]) ||
+            !std::isfinite(parts_.z[i]) || !std::isfinite(parts_.rho[i]))
+            continue;
+        bool out = !(parts_.rho[i] >= rho_lo && parts_.rho[i] <= rho_hi);
+        const double c[3] = {parts_.x[i], parts_.y[i], parts_.z[i]};
+        bool beyond = false;
+        for (int a = 0; a < 3; ++a)
+            beyond |= !periodic_[a] && ((c[a] < lo_[a] && !open_[2 * a]) || (c[a] > hi_[a] && !open_[2 * a + 1]));
+        if (!out && beyond && rates)
+            out = drho_[i] == 0 && ax_[i] == g_[0] + body_[0] && ay_[i] == g_[1] + body_[1] && az_[i] == g_[2] + body_[2];
+        if (!out) continue;
+        if (keep.empty()) keep.assign(n, 1);
+        keep[i] = 0;
+        ++removed_splash_;
+    }
     std::vector<double>* c[3] = {&parts_.x, &parts_.y, &parts_.z};
     for (int a = 0; a < 3; ++a) {
         auto& v = *c[a];

@@ -9,6 +9,7 @@
 #include <map>
 #include <type_traits>
 
+#include "cmdhub/text.hpp"
 #include "scheme/lattice_sums.hpp"
 #include "simulation/simulation_detail.hpp"
 
@@ -43,11 +44,32 @@ Simulation::Simulation(const CaseConfig& cfg, StartState start, Communicator com
     cell_size_ = cfg_.cell_factor * h;
     dt_fixed_ = cfg_.dt > 0 ? cfg_.dt : cfg_.alpha * d0_ / hp_.c0;
     dt_ = dt_fixed_;
+    {
+        // SPEC 10's limits at the start (gravity and the body force the only
+        // acceleration yet); the force limit is checked again every step.
+        double a2 = 0;
+        for (int a = 0; a < 3; ++a) a2 += (cfg_.gravity[a] + cfg_.body_force[a]) * (cfg_.gravity[a] + cfg_.body_force[a]);
+        const TimeStepLimits l = time_step_limits(std::sqrt(a2), 0);
+        const std::string step = cfg_.dt > 0 ? "time.dt = " + to_text(dt_fixed_, 4) + " s"
+                                             : "dt = time.alpha d0 / c0 = " + to_text(dt_fixed_, 4) + " s";
+        if (cfg_.alpha > 0.25)
+            warnings_.push_back("time.alpha = " + to_text(cfg_.alpha, 4) +
+                                " is above the 0.25 of SPEC 10 (Monaghan 1994's predictor-corrector needs alpha <= 0.25)");
+        if (cfg_.dt > 0 && dt_fixed_ > l.acoustic * (1 + 1e-12))
+            warnings_.push_back(step + " exceeds the acoustic limit 0.25 d0 / c0 = " + to_text(l.acoustic, 4) + " s (SPEC 10)");
+        if (dt_fixed_ > l.viscous)
+            warnings_.push_back(step + " exceeds the viscous limit 0.125 h^2 / nu = " + to_text(l.viscous, 4) +
+                                " s (Morris et al. 1997, SPEC 10)");
+        if (dt_fixed_ > l.force)
+            warnings_.push_back(step + " exceeds the force limit 0.25 sqrt(h / |g + body force|) = " +
+                                to_text(l.force, 4) + " s (SPEC 10)");
+    }
     time_ = start.time;
     step_ = start.step;
     // Removal counts are per rank and summed: the run's so far start on rank 0.
     removed_fluid_ = comm_.rank() == 0 ? start.removed_fluid : 0;
     removed_boundary_ = comm_.rank() == 0 ? start.removed_boundary : 0;
+    removed_splash_ = comm_.rank() == 0 ? start.removed_splash : 0;
     for (int a = 0; a < 3; ++a) {
         g_[a] = cfg_.gravity[a];
         body_[a] = cfg_.body_force[a];
@@ -271,7 +293,7 @@ std::size_t Simulation::local_fluid_count() const {
 
 void Simulation::update_totals() {
     const auto fluid = comm_.allgather(local_fluid_count());
-    std::vector<std::uint64_t> v{parts_.n_local, removed_fluid_, removed_boundary_};
+    std::vector<std::uint64_t> v{parts_.n_local, removed_fluid_, removed_boundary_, removed_splash_};
     comm_.sum(v);
     std::uint64_t nf = 0, lo = fluid[0], hi = fluid[0];
     for (auto f : fluid) nf += f, lo = std::min(lo, f), hi = std::max(hi, f);
@@ -279,6 +301,16 @@ void Simulation::update_totals() {
     totals_.boundary = v[0] - nf;
     totals_.removed_fluid = v[1];
     totals_.removed_boundary = v[2];
+    totals_.removed_splash = v[3];
+    if (!splash_warned_ && totals_.removed_splash > 0 &&
+        static_cast<double>(totals_.removed_splash) > cfg_.splash_warning * static_cast<double>(nf + totals_.removed_splash)) {
+        splash_warned_ = true;
+        run_warnings_.push_back("by t = " + to_text(time_, 4) + " s " + std::to_string(totals_.removed_splash) +
+                                " fluid particles were removed as splashes (density outside rho0 (1 -/+ " +
+                                to_text(cfg_.splash_density_band, 3) +
+                                ") or beyond a closed side of the domain), more than sph.splash-warning = " +
+                                to_text(cfg_.splash_warning, 3) + " of the fluid: check the time step and the walls");
+    }
     totals_.max_speed = comm_.max(local_max_speed());
     totals_.balance = hi > 0 ? static_cast<double>(lo) / static_cast<double>(hi) : 1.0;
 }

@@ -37,6 +37,11 @@ public:
 
 // Where a run starts from: the model, or a checkpoint's state. On several
 // ranks `particles` is this rank's share (any share: the start migrates them).
+// The largest stable time steps of SPEC 10, s (infinite when a limit does not apply).
+struct TimeStepLimits {
+    double acoustic = 0, viscous = 0, force = 0;
+};
+
 struct StartState {
     ParticleData particles;
     // A checkpoint's decomposition (TreeDecomposition::to_numbers), reused when
@@ -49,7 +54,7 @@ struct StartState {
     bool from_checkpoint = false;
     // Checkpoints carry the domain box, and the removal counts so far.
     std::vector<double> domain_min, domain_max;
-    std::uint64_t removed_fluid = 0, removed_boundary = 0;
+    std::uint64_t removed_fluid = 0, removed_boundary = 0, removed_splash = 0;
 };
 
 class Simulation {
@@ -78,6 +83,8 @@ public:
     std::size_t boundary_count() const { return totals_.boundary; }
     std::uint64_t removed_fluid() const { return totals_.removed_fluid; }
     std::uint64_t removed_boundary() const { return totals_.removed_boundary; }
+    // Fluid particles removed as splashes (sph.splash-density-band), not in removed_fluid().
+    std::uint64_t removed_splash() const { return totals_.removed_splash; }
     // min_i n_i / max_j n_j of the fluid particles per rank (SPEC 11's R).
     double balance() const { return totals_.balance; }
     // This rank's.
@@ -123,6 +130,11 @@ public:
     const WallBoundary& wall_boundary() const { return wall_; }
     // Things a user should know about the start (printed by the run).
     const std::vector<std::string>& warnings() const { return warnings_; }
+    // Things a user should know that happened during the last steps (each
+    // said once a run), taken by the run to print.
+    std::vector<std::string> take_run_warnings();
+    // The time step's limits (SPEC 10) for a maximum fluid acceleration and speed.
+    TimeStepLimits time_step_limits(double amax, double vmax) const;
     const HydroParams& hydro() const { return hp_; }
     double support() const { return support_; }
 
@@ -162,12 +174,14 @@ private:
     std::vector<Wall> walls_;
     WallBoundary wall_;
     double ghost_node_reach_ = 0;  // largest 2 |n| of a boundary particle (mdbc), over every rank
-    std::vector<std::string> warnings_;
-    std::uint64_t removed_fluid_ = 0, removed_boundary_ = 0;  // on this rank
+    std::vector<std::string> warnings_, run_warnings_;
+    bool force_limit_warned_ = false;
+    std::uint64_t removed_fluid_ = 0, removed_boundary_ = 0, removed_splash_ = 0;  // on this rank
+    bool splash_warned_ = false;
     std::size_t ghosts_peak_ = 0;
     struct Totals {
         std::size_t fluid = 0, boundary = 0;
-        std::uint64_t removed_fluid = 0, removed_boundary = 0;
+        std::uint64_t removed_fluid = 0, removed_boundary = 0, removed_splash = 0;
         double max_speed = 0, balance = 1;
     } totals_;
 

@@ -2,7 +2,10 @@
 // loops, the time step's limits, the equation of state.
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <optional>
+
+#include "cmdhub/text.hpp"
 
 #include "simulation/simulation.hpp"
 #include "simulation/simulation_detail.hpp"
@@ -16,21 +19,48 @@ void Simulation::apply_eos(std::size_t begin, std::size_t end) {
     for (std::size_t i = begin; i < end; ++i) parts_.p[i] = eos_.pressure(parts_.rho[i]);
 }
 
+TimeStepLimits Simulation::time_step_limits(double amax, double vmax) const {
+    // SPEC 10: dt <= 0.25 d0 / c0 (the speed of sound, plus the flow's own
+    // speed once it moves), 0.125 h^2 / nu (Morris et al. 1997 eq. 11, with the
+    // nu the viscous term uses), 0.25 sqrt(h / |a|) (Monaghan 1992's force term).
+    const double h = hp_.kernel.h(), inf = std::numeric_limits<double>::infinity();
+    return {0.25 * d0_ / (hp_.c0 + vmax), hp_.nu > 0 ? 0.125 * h * h / hp_.nu : inf,
+            amax > 0 ? 0.25 * std::sqrt(h / amax) : inf};
+}
+
 void Simulation::choose_dt() {
     dt_ = dt_fixed_;
-    if (!cfg_.adaptive) return;
-    // Force and viscous limits (Monaghan 1992 eq. 9.1's force term; Morris
-    // et al. 1997 eq. 11) can only shorten the fixed step.
     double amax = 0;
     for (std::size_t i = 0; i < parts_.n_local; ++i)
         if (parts_.kind[i] == kFluid)
-            amax = std::max(amax, std::sqrt(ax_[i] * ax_[i] + ay_[i] * ay_[i] + az_[i] * az_[i]));
-    amax = comm_.max(amax);
-    const double h = hp_.kernel.h();
-    if (amax > 0) dt_ = std::min(dt_, 0.25 * std::sqrt(h / amax));
-    if (cfg_.nu > 0) dt_ = std::min(dt_, 0.125 * h * h / cfg_.nu);
-    const double vmax = comm_.max(local_max_speed());
-    dt_ = std::min(dt_, cfg_.alpha * h / (hp_.c0 + vmax));
+            amax = std::max(amax, ax_[i] * ax_[i] + ay_[i] * ay_[i] + az_[i] * az_[i]);
+    amax = std::sqrt(comm_.max(amax));
+    if (cfg_.adaptive) {
+        // The limits can only shorten the fixed step; the acoustic one with
+        // the case's alpha.
+        const double vmax = comm_.max(local_max_speed());
+        const TimeStepLimits l = time_step_limits(amax, vmax);
+        dt_ = std::min({dt_, l.viscous, l.force, cfg_.alpha * d0_ / (hp_.c0 + vmax)});
+        return;
+    }
+    // A fixed step: the force limit is the one that changes during a run
+    // (an impact); say once when the step exceeds it.
+    if (!force_limit_warned_) {
+        const double force = time_step_limits(amax, 0).force;
+        if (dt_ > force) {
+            force_limit_warned_ = true;
+            run_warnings_.push_back("at t = " + to_text(time_, 4) + " s the fixed time step " + to_text(dt_, 4) +
+                                    " s exceeds the force limit 0.25 sqrt(h / max|a|) = " + to_text(force, 4) +
+                                    " s (max|a| = " + to_text(amax, 4) +
+                                    " m/s^2, SPEC 10); a shorter time.dt or time.adaptive = true keeps the run stable");
+        }
+    }
+}
+
+std::vector<std::string> Simulation::take_run_warnings() {
+    std::vector<std::string> w;
+    w.swap(run_warnings_);
+    return w;
 }
 
 void Simulation::step() {
