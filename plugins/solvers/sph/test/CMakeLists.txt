@@ -26,3 +26,14 @@ cmd_add_test(NAME sph_wall_pressure_test SOURCES test_wall_pressure.cpp LIBRARIE
 cmd_add_test(NAME sph_wall_pressure_long_test SOURCES test_wall_pressure.cpp LIBRARIES cmd_sph_engine cmd_sph_validation
              LABELS long TIMEOUT 3000)
 target_compile_definitions(sph_wall_pressure_long_test PRIVATE SPH_LONG=1)
+# The portable pair-loop kernels (the only ones off x86-64) forced on x86:
+# the kernel, channel, run and 2-rank tests again on that path (issue 15 item 5).
+foreach(t sph_kernel_test sph_channel_test sph_run_test sph_time_step_test)
+  add_test(NAME ${t}_portable COMMAND ${t})
+  set_tests_properties(${t}_portable PROPERTIES ENVIRONMENT "CMDHUB_SPH_SIMD=portable" TIMEOUT 600)
+endforeach()
+add_test(NAME sph_parallel_test_np_2_portable
+         COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} 2 --oversubscribe -x CMDHUB_SPH_SIMD $<TARGET_FILE:sph_parallel_test>)
+set_tests_properties(sph_parallel_test_np_2_portable PROPERTIES
+                     ENVIRONMENT "CMDHUB_SPH_SIMD=portable;OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1"
+                     TIMEOUT 900 PROCESSORS 2)

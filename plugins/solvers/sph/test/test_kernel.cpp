@@ -17,6 +17,7 @@
 #include "neighbours/cell_list.hpp"
 #include "scheme/cubic_spline_kernel.hpp"
 #include "scheme/hydro_iact.hpp"
+#include "simulation/simd_path.hpp"
 
 using cmd::sph::CellList;
 using cmd::sph::CubicSplineKernel;
@@ -338,4 +339,13 @@ TEST(SphPairTerms, BothSidesFollowTheSpecEquations) {
     // The central difference of W is exact to about (1e-5 h)^2 W''' / 6 relative to W' (and W'' jumps at q = 1).
     EXPECT_LT(worst, 1e-6) << "largest relative difference from SPEC 10's equations";
     EXPECT_LT(worst_momentum, 1e-14) << "momentum is conserved pair by pair";
+}
+
+// CMDHUB_SPH_SIMD chooses the pair loop's kernels (simulation/simd_path.hpp),
+// so that ctest runs the solver's tests on the portable path too (the
+// *_portable tests: the path every non-x86 build has; issue 15 item 5).
+TEST(SphSimdPath, TheEnvironmentChoosesThePath) {
+    const char* asked = std::getenv("CMDHUB_SPH_SIMD");
+    if (!asked) GTEST_SKIP() << "CMDHUB_SPH_SIMD not set";
+    EXPECT_STREQ(cmd::sph::simd_path_name(cmd::sph::simd_path()), asked);
 }

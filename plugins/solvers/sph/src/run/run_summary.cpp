@@ -5,6 +5,7 @@
 #include <cstdio>
 
 #include "cmdhub/text.hpp"
+#include "simulation/simd_path.hpp"
 
 namespace cmd::sph {
 
@@ -54,6 +55,7 @@ void summarise_run(const Simulation& sim, const RunOutput& out, const HazardReco
     j["ghost_particles_peak"] = ghosts_peak;  // on the rank with most
     j["ranks"] = comm.size();
     j["rebalances"] = sim.rebalances();
+    j["simd_path"] = simd_path_name(simd_path());
     j["balance"] = sim.balance();
     j["communicated_bytes_per_step"] = steps > 0 ? bytes_sent / static_cast<double>(steps) : 0.0;
     j["removed_fluid"] = sim.removed_fluid();
