@@ -10,6 +10,7 @@ cmd_add_test(NAME sph_hydrostatic_long_test SOURCES test_hydrostatic.cpp LIBRARI
 target_compile_definitions(sph_hydrostatic_long_test PRIVATE SPH_LONG=1)
 cmd_add_test(NAME sph_run_test SOURCES test_run.cpp LIBRARIES cmd_sph_engine cmd_sph_validation)
 cmd_add_test(NAME sph_time_step_test SOURCES test_time_step.cpp LIBRARIES cmd_sph_engine cmd_sph_validation)
+cmd_add_test(NAME sph_drain_test SOURCES test_drain.cpp LIBRARIES cmd_sph_engine cmd_sph_validation)
 # Distributed runs against the one-process run, at 1-4 ranks (issue 7).
 cmd_add_test(NAME sph_parallel_test SOURCES test_parallel.cpp LIBRARIES cmd_sph_engine cmd_sph_validation MPI_RANKS 1 2 3 4
              TIMEOUT 900)

@@ -182,7 +182,8 @@ TEST(SphRun, NonFiniteStateIsAFaultAndLastGoodSnapshotIsKept) {
     KV keys = dam_keys();
     keys.push_back({"time.end", "1"});
     keys.push_back({"time.output-every", "0.002"});
-    // Far too long a step: the scheme blows up within a few steps.
+    // Far too long a step: the scheme blows up within a few steps (a fault: a
+    // non-finite state, or a share of the fluid leaving the density band at once).
     keys.push_back({"time.dt", "0.02"});
     cmd::Report r;
     r.quiet = true;

@@ -29,6 +29,7 @@ void CaseConfig::declare(OptionSet& s) {
     s.add("sph.xsph-epsilon", "XSPH epsilon (Monaghan 1989); 0: off", xsph_epsilon, 0.5);
     s.add("sph.splash-density-band", "a fluid particle whose density leaves rho0 (1 -/+ this) (a splash torn from the water, a particle squeezed against a wall), or that leaves a closed side of the domain box (10 h beyond the model: without neighbours), is removed and counted instead of stopping the run (DualSPHysics' default 700-1300 kg/m^3)", splash_density_band, 0.3);
     s.add("sph.splash-warning", "say once when the fluid particles removed as splashes exceed this share of the fluid", splash_warning, 0.001);
+    s.add("sph.splash-fault", "more than this share of the fluid (and more than 10 particles) removed as splashes in one step is a fault: the scheme is blowing up, not splashing", splash_fault, 0.01);
     s.add("sph.cell-factor", "neighbour cell size = cell-factor h (>= 2)", cell_factor, 2.5);
     s.add("sph.artificial-viscosity", "Monaghan artificial viscosity alpha; 0: off", artificial_viscosity, 0.0);
     s.add("sph.density-diffusion", "delta-SPH density diffusion delta (Molteni & Colagrossi 2009, 0.1 usual); 0: off", density_diffusion, 0.0);
@@ -38,7 +39,7 @@ void CaseConfig::declare(OptionSet& s) {
     s.add("sph.viscosity-lattice-correction", "divide nu by the Morris operator's d0-lattice sum (0.973 at h = 1.2 d0), so that the discrete viscosity equals nu; beyond the paper", viscosity_lattice_correction, false);
     s.add("sph.viscosity-lattice-sheared", "with viscosity-lattice-correction: use the lattice sum averaged over the offsets of particle layers sliding past each other along x (0.978 at h = 1.2 d0), the lattice of a plane shear flow, instead of the aligned lattice's; beyond the paper", viscosity_lattice_sheared, false);
     s.add("sph.boundary", "how boundary particles get their pressure: dynamic (Crespo et al. 2007, the paper's: their own continuity equation), mdbc (English et al. 2022: from the fluid at a ghost node mirrored through the wall along the particle file's normals; particles without a normal stay dynamic), adami (Adami et al. 2012: the fluid neighbours' pressure plus the hydrostatic difference)", boundary, "dynamic");
-    s.add("sph.boundary-no-suction", "boundary particles' density at least rho0: walls push water but never pull it", boundary_no_suction, false);
+    s.add("sph.boundary-no-suction", "boundary particles' density at least rho0: walls push water but never pull it (without it a dynamic wall that water leaves keeps the lowered density and holds water on it: issue 20 item 5)", boundary_no_suction, true);
     s.add("sph.boundary-gradient", "with mdbc: carry the ghost node's density to the boundary particle along the fluid's density gradient (English et al. 2022) instead of hydrostatically along the normal", boundary_gradient, false);
     s.add("sph.dimensions", "3; or 2 for a model in the x-z plane (all y equal, 2D kernel)", dimensions, 3);
     s.add("forces.gravity", "gravity, m/s^2 (x y z)", gravity, {0, 0, -9.81});
@@ -119,6 +120,7 @@ void CaseConfig::finalize() {
     if (xsph_epsilon < 0 || xsph_epsilon > 1) bad("sph.xsph-epsilon", "must be in [0, 1]");
     if (!(splash_density_band > 0 && splash_density_band < 1)) bad("sph.splash-density-band", "must be in (0, 1)");
     if (!(splash_warning >= 0)) bad("sph.splash-warning", "must be >= 0");
+    if (!(splash_fault > 0)) bad("sph.splash-fault", "must be > 0");
     if (!(cell_factor >= 2)) bad("sph.cell-factor", "must be >= 2 (a cell must hold the kernel support 2h)");
     if (artificial_viscosity < 0) bad("sph.artificial-viscosity", "must be >= 0");
     if (density_diffusion < 0) bad("sph.density-diffusion", "must be >= 0");

@@ -39,7 +39,7 @@ struct CaseConfig {
     bool hydrostatic_start = true;
     // [sph]
     double h_factor = 1.2, xsph_epsilon = 0.5, cell_factor = 2.5;
-    double splash_density_band = 0.3, splash_warning = 0.001;  // sph.splash-*
+    double splash_density_band = 0.3, splash_warning = 0.001, splash_fault = 0.01;  // sph.splash-*
     double artificial_viscosity = 0, density_diffusion = 0;
     bool density_diffusion_hydrostatic = false;
     int reorder_every = 100;  // 0: never (an asked-for value, not "not given")
@@ -48,7 +48,7 @@ struct CaseConfig {
     bool viscosity_lattice_sheared = false;
     int dimensions = 3;
     std::string boundary = "dynamic";  // boundary/wall_boundary.hpp
-    bool boundary_no_suction = false, boundary_gradient = false;
+    bool boundary_no_suction = true, boundary_gradient = false;
     // [forces]
     std::vector<double> gravity, body_force;
     // [domain]

@@ -38,6 +38,7 @@ void Simulation::wrap_and_remove() {
         if (keep.empty()) keep.assign(n, 1);
         keep[i] = 0;
         ++removed_splash_;
+        if (step_splash_++ == 0) step_splash_first_ = fault_text(i, "density " + fmt(parts_.rho[i]));
     }
     std::vector<double>* c[3] = {&parts_.x, &parts_.y, &parts_.z};
     for (int a = 0; a < 3; ++a) {
@@ -75,8 +76,23 @@ std::string Simulation::fault_text(std::size_t i, const std::string& what) const
     return o.str();
 }
 
-void Simulation::check_faults() const {
-    const std::string first = comm_.first_error(local_fault());
+void Simulation::check_faults() {
+    std::string local = local_fault();
+    // Splashes are a few particles a step; a share of the fluid at once is a
+    // blow-up (a step far too long, a leak), which stops the run.
+    const std::uint64_t removed = comm_.sum(step_splash_);
+    const double share = static_cast<double>(removed) / std::max<double>(1.0, static_cast<double>(totals_.fluid));
+    if (local.empty() && step_splash_ > 0 && removed > 10 && share > cfg_.splash_fault) {
+        std::ostringstream o;
+        o.precision(4);
+        o << step_splash_first_ << " and " << removed - 1 << " more fluid particles (" << 100 * share
+          << " % of the fluid) left the density band rho0 (1 -/+ " << cfg_.splash_density_band
+          << ") or the domain in one step, more than sph.splash-fault = " << cfg_.splash_fault
+          << ": the scheme is blowing up (a time step too long, water through a wall)";
+        local = o.str();
+    }
+    step_splash_ = 0;
+    const std::string first = comm_.first_error(local);
     if (!first.empty()) throw SolverFault(first);
 }
 

@@ -156,7 +156,7 @@ private:
     void apply_eos(std::size_t begin, std::size_t end);
     void choose_dt();
     void wrap_and_remove();
-    void check_faults() const;      // collective: every rank throws the first rank's fault
+    void check_faults();            // collective: every rank throws the first rank's fault
     std::string local_fault() const;
     void reorder_by_cell();
     std::string fault_text(std::size_t i, const std::string& what) const;
@@ -178,6 +178,8 @@ private:
     bool force_limit_warned_ = false;
     std::uint64_t removed_fluid_ = 0, removed_boundary_ = 0, removed_splash_ = 0;  // on this rank
     bool splash_warned_ = false;
+    std::uint64_t step_splash_ = 0;  // removed as splashes in this step, this rank
+    std::string step_splash_first_;  // the first of them (fault_text), for a blow-up's message
     std::size_t ghosts_peak_ = 0;
     struct Totals {
         std::size_t fluid = 0, boundary = 0;

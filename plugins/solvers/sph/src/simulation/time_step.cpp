@@ -108,10 +108,11 @@ void Simulation::step() {
         const double all = comm_.max(amax);
         std::string msg;
         if (amax >= 0 && amax == all)
-            msg = fault_text(worst, "time step " + fmt(dt_) + " s fell below time.dt_min = " + fmt(cfg_.dt_min) +
+            msg = fault_text(worst, "time step " + fmt(dt_) + " s fell below time.dt-min = " + fmt(cfg_.dt_min) +
                                         " s (largest acceleration " + fmt(std::sqrt(amax)) + " m/s^2 here)");
         throw SolverFault(comm_.first_error(msg));
     }
+    const bool no_suction = cfg_.boundary_no_suction;
     for (int stage = 0; stage < 2; ++stage) {
         const double k = stage == 0 ? 0.5 * dt_ : dt_;
         for (std::size_t i = 0; i < n; ++i) {
@@ -129,7 +130,11 @@ void Simulation::step() {
                 parts_.z[i] = z0_[i] + k * vz0_[i];
             }
             // Boundary densities the WallBoundary assigns stay as assigned from the fluid.
-            if (!wall_.assigns(parts_, i)) parts_.rho[i] = rho0_[i] + k * drho_[i];
+            if (!wall_.assigns(parts_, i)) {
+                parts_.rho[i] = rho0_[i] + k * drho_[i];
+                // sph.boundary-no-suction for integrated (dynamic) boundary particles too.
+                if (no_suction && parts_.kind[i] != kFluid) parts_.rho[i] = std::max(parts_.rho[i], cfg_.rho0);
+            }
         }
         apply_eos(0, n);
         if (stage == 0) {
