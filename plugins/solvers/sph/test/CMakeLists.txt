@@ -20,7 +20,7 @@ cmd_add_test(NAME sph_dambreak_long_test SOURCES test_dambreak.cpp LIBRARIES cmd
 target_compile_definitions(sph_dambreak_long_test PRIVATE SPH_LONG=1)
 cmd_add_test(NAME sph_hazard_test SOURCES test_hazard.cpp LIBRARIES cmd_sph_engine cmd_sph_validation)
 cmd_add_test(NAME sph_hazard_long_test SOURCES test_hazard.cpp LIBRARIES cmd_sph_engine cmd_sph_validation
-             LABELS long TIMEOUT 3000)
+             LABELS long TIMEOUT 5400)  # 80 particles per H: about 45 min on the shared 2-core machine
 target_compile_definitions(sph_hazard_long_test PRIVATE SPH_LONG=1)
 # Wall pressure of a dam break against Lobovsky et al. 2014 (SPEC 12).
 cmd_add_test(NAME sph_wall_pressure_test SOURCES test_wall_pressure.cpp LIBRARIES cmd_sph_engine cmd_sph_validation)

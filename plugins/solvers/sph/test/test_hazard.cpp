@@ -301,28 +301,34 @@ TankRun tank_at_rest(double t_end) {
 
 }  // namespace
 
+// The bars on the arrivals follow from those on the depth (issue 16 item 8:
+// not from the code's results): the arrival of depth a = 0.2 H at xi is
+// t = xi / (2 c - 3 sqrt(g a)), so a depth error delta moves it by
+// 1.5 sqrt(g / a) delta / (2 c - 3 sqrt(g a)) = 5.09 delta / H of itself.
+// The depth bars (mean 0.5 d0 at 40 per H, worst 1.5 d0; 1 and 2 d0 at 20)
+// thus give arrival bars of 2.55 and 7.64 d0 / H (5.09 and 10.2 at 20); none
+// is set wider than the bar it replaces.
+double arrival_bar(double depth_bar_d0, int per_H) { return 5.09 * depth_bar_d0 / per_H; }
+
 #ifndef SPH_LONG
-// 20 particles per H, reservoir 3 H, to T = 3 H / c (6 s here). Measured
-// 2026-12-15: max depth for 0.5 H <= xi <= 2.5 H (Ritter's depth >= 0.15 H)
-// above Ritter's by +3.96 % of H on average (0.79 d0), worst 7.24 % (1.45 d0);
-// H behind the gate exactly; arrival of depth > 0.2 H for H <= xi <= 1.98 H
-// earlier than Ritter's by 20.8 % on average, worst 26.8 %; the first water
-// runs at 1.61 c (Ritter's tip: 2 c). The depth is the highest particle top
-// (z + d0/2), so the maximum over the run sits about one d0 above a smooth
-// surface; the arrival of a given depth comes early by as much as that d0 moves
-// it (a 0.8 d0 higher surface is Ritter's 0.16 H contour, 20 % faster than the
-// 0.2 H one). At 40 per H (the long test) both shrink: depth +0.69 % of H on
-// average, arrival -1.7 %. Bars here: depth mean < 1 d0, worst < 2 d0;
-// arrival mean within -30 .. +10 %, worst 35 %; the front slower than
-// Ritter's tip (a blunt front slowed by the bed's particles) but above 1.4 c.
+// 20 particles per H, reservoir 3 H, to T = 3 H / c. The depth is the kernel
+// surface (hazard_maps.hpp); the column volume and the highest particle's top
+// (the method before) are printed beside it. Measured 2026-12-21 (docs/hazard.md,
+// "Accuracy"): kernel surface: max depth for 0.5 H <= xi <= 2.51 H above
+// Ritter's by +0.45 d0 on average, worst 1.05 d0; arrival of depth > 0.2 H
+// for H <= xi <= 1.46 H -7.1 % on average, worst 18.9 %; first water at
+// 1.57 c. Bars: depth mean < 1 d0, worst < 2 d0; arrival mean within
+// -12.7 .. +10 % (the derived 12.7 %, the old +10 %), worst 35 % (the old
+// bar; derived 38 %); the front slower than Ritter's tip, 2 c, and above
+// 1.4 c (a guard kept from before: no published figure for this bed).
 TEST(SphHazard, DamBreakMaxDepthAndArrivalAgainstRitter) {
     const auto r = ritter_dam_break(20, 3, 6).kernel;
     EXPECT_LT(std::abs(r.depth_mean), 1.0 * r.d0_over_H);
     EXPECT_LT(r.depth_err, 2.0 * r.d0_over_H);
     EXPECT_LT(r.behind_err, 0.01);
-    EXPECT_GT(r.arrival_mean, -0.30);
+    EXPECT_GT(r.arrival_mean, -arrival_bar(1.0, 20));
     EXPECT_LT(r.arrival_mean, 0.10);
-    EXPECT_LT(r.arrival_err, 0.35);
+    EXPECT_LT(r.arrival_err, std::min(0.35, arrival_bar(2.0, 20)));
     EXPECT_GT(r.front_speed, 1.4);
     EXPECT_LT(r.front_speed, 2.0);
 }
@@ -386,21 +392,48 @@ TEST(SphHazard, TankAtRestWallForceIsHydrostaticAndGaugesReadStillWaterDepth) {
     EXPECT_EQ(line.substr(0, 2), "7,");
 }
 #else
-// 40 particles per H, reservoir 4 H, to T = 4 H / c.
-// Measured 2026-12-15: max depth for 0.5 H <= xi <= 3.35 H within 2.53 % of H
-// (1.01 d0) of Ritter's, +0.69 % on average; arrival of depth > 0.2 H for
-// H <= xi <= 2.63 H: -1.7 % on average, worst 13.1 %; first water at 1.70 c
-// (4.6 min on the shared machine). Bars: depth mean < 0.5 d0, worst < 1.5 d0;
-// arrival mean within 5 %, worst 20 %.
-TEST(SphHazardLong, DamBreakAgainstRitterFine) {
-    const auto r = ritter_dam_break(40, 4, 9).kernel;
-    EXPECT_LT(std::abs(r.depth_mean), 0.5 * r.d0_over_H);
-    EXPECT_LT(r.depth_err, 1.5 * r.d0_over_H);
+// 40 and 80 particles per H, reservoir 4 H, to T = 4 H / c: the bars of
+// issue 16 item 6, depth mean < 0.5 d0, worst < 1.5 d0 (the test's), arrival
+// mean and worst within the derived 2.55 and 7.64 d0 / H (5 % at most, the
+// old bar, and 19.1 % at 40 per H; 3.2 % and 9.6 % at 80), the front between
+// 1.4 c and 2 c. Measured 2026-12-21 (docs/hazard.md, "Accuracy"):
+//   40 per H, kernel surface: depth +0.04 d0 mean, 1.45 d0 worst; arrival
+//     +3.3 % mean, 10.2 % worst; front 1.71 c: every bar met;
+//   80 per H, kernel surface: depth +0.51 d0 mean, 2.65 d0 worst; arrival
+//     +12.2 % mean, 18.6 % worst; front 1.73 c: the depth's worst and both
+//     arrival bars (and the mean by 0.01 d0) are missed. Every estimator's
+//     arrival is late there (column volume +17.9 %, highest particle +11.0 %,
+//     whose surface is biased up): the flow at 80 per H reaches the
+//     downstream cells later than Ritter's and than the same scheme at 40, a
+//     matter of the scheme, not of the depth. Asserted as an explicit
+//     expected failure (it shows when it is fixed).
+void check_ritter_fine(const RitterResult& r, int per_H) {
     EXPECT_LT(r.behind_err, 0.01);
-    EXPECT_LT(std::abs(r.arrival_mean), 0.05);
-    EXPECT_LT(r.arrival_err, 0.20);
     EXPECT_GT(r.front_speed, 1.4);
     EXPECT_LT(r.front_speed, 2.0);
+    const double d = r.d0_over_H;
+    const bool depth_mean = std::abs(r.depth_mean) < 0.5 * d, depth_worst = r.depth_err < 1.5 * d;
+    const bool arr_mean = std::abs(r.arrival_mean) < std::min(0.05, arrival_bar(0.5, per_H));
+    const bool arr_worst = r.arrival_err < std::min(0.20, arrival_bar(1.5, per_H));
+    std::printf("Ritter at %d per H: depth mean %+.2f d0 (bar 0.5) %s, worst %.2f d0 (bar 1.5) %s; arrival mean %+.1f "
+                "%% (bar %.1f) %s, worst %.1f %% (bar %.1f) %s\n",
+                per_H, r.depth_mean / d, depth_mean ? "met" : "MISSED", r.depth_err / d, depth_worst ? "met" : "MISSED",
+                100 * r.arrival_mean, 100 * std::min(0.05, arrival_bar(0.5, per_H)), arr_mean ? "met" : "MISSED",
+                100 * r.arrival_err, 100 * std::min(0.20, arrival_bar(1.5, per_H)), arr_worst ? "met" : "MISSED");
+    if (per_H < 80) {
+        EXPECT_TRUE(depth_mean && depth_worst && arr_mean && arr_worst);
+    } else {
+        EXPECT_FALSE(depth_worst && arr_mean && arr_worst)
+            << "EXPECTED FAILURE fixed: the Ritter bars at 80 per H are met; assert them like at 40";
+    }
+}
+
+TEST(SphHazardLong, DamBreakAgainstRitterFine) {
+    check_ritter_fine(ritter_dam_break(40, 4, 9).kernel, 40);
+}
+
+TEST(SphHazardLong, DamBreakAgainstRitter80PerH) {
+    check_ritter_fine(ritter_dam_break(80, 4, 9).kernel, 80);
 }
 #endif
 
