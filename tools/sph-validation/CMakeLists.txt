@@ -27,6 +27,11 @@ if(CMDHUB_BUILD_TESTS)
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_cmdsolve.sh old_spelling ${CMAKE_CURRENT_BINARY_DIR}/e2e-old-spelling)
   set_tests_properties(sph_cmdsolve_poiseuille_np_1 sph_cmdsolve_errors sph_cmdsolve_poiseuille_np_2
                        sph_cmdsolve_errors_np_2 sph_cmdsolve_old_spelling PROPERTIES ENVIRONMENT "${_env}" TIMEOUT 600)
+  # The sph README's case-key table is `cmdsolve --help-plugin sph` (case_keys_table.py).
+  add_test(NAME sph_readme_case_keys
+           COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/case_keys_table.py $<TARGET_FILE:cmdsolve>
+                   --check ${PROJECT_SOURCE_DIR}/plugins/solvers/sph/README.md)
+  set_tests_properties(sph_readme_case_keys PROPERTIES ENVIRONMENT "${_env}" TIMEOUT 60)
   # ParaView opens a run's time series (snapshots.xmf): each of its XDMF
   # readers (Xdmf3ReaderS, Xdmf3ReaderT, the legacy XDMFReader) must see 3
   # steps of 234 points in 234 vertex cells with the solver's arrays

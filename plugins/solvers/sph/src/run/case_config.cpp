@@ -27,7 +27,7 @@ void CaseConfig::declare(OptionSet& s) {
     s.add("fluid.hydrostatic-start", "start with hydrostatic density below each fluid body's top (when gravity is not 0); a boundary particle takes that of its nearest fluid particle's body within 2h, rho0 when no fluid is that near", hydrostatic_start, true);
     s.add("sph.h-factor", "smoothing length h = h-factor d0", h_factor, 1.2);
     s.add("sph.xsph-epsilon", "XSPH epsilon (Monaghan 1989); 0: off", xsph_epsilon, 0.5);
-    s.add("sph.splash-density-band", "a fluid particle whose density leaves rho0 (1 -/+ this) (a splash torn from the water, a particle squeezed against a wall), or that leaves a closed side of the domain box (10 h beyond the model: without neighbours), is removed and counted instead of stopping the run (DualSPHysics' default 700-1300 kg/m^3)", splash_density_band, 0.3);
+    s.add("sph.splash-density-band", "a fluid particle whose density leaves rho0 (1 -/+ this) (a splash torn from the water, a particle squeezed against a wall), or a lone one (no neighbour in the last evaluation) beyond a closed side of the domain box, is removed and counted instead of stopping the run (DualSPHysics' default 700-1300 kg/m^3)", splash_density_band, 0.3);
     s.add("sph.splash-warning", "say once when the fluid particles removed as splashes exceed this share of the fluid", splash_warning, 0.001);
     s.add("sph.splash-fault", "more than this share of the fluid (and more than 10 particles) removed as splashes in one step is a fault: the scheme is blowing up, not splashing", splash_fault, 0.01);
     s.add("sph.cell-factor", "neighbour cell size = cell-factor h (>= 2)", cell_factor, 2.5);
