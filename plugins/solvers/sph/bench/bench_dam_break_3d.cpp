@@ -51,6 +51,7 @@ int main(int argc, char** argv) {
     const cmd::sph::Simulation::StepTimes t0 = sim.step_times();
     const std::uint64_t bytes0 = sim.bytes_sent();
     const int rebalances0 = sim.rebalances();
+    const cmd::sph::Communicator::ExchangeTotals x0 = cmd::sph::Communicator::exchange_totals();
     double worst_imbalance = 0;  // max_i n_i / mean n over the timed steps (particles a rank integrates)
     comm.barrier();
     cmd::Stopwatch clock;
@@ -61,6 +62,7 @@ int main(int argc, char** argv) {
         worst_imbalance = std::max(worst_imbalance, comm.max(n) / (comm.sum(n) / P));
     }
     const double wall_mine = clock.seconds();
+    const cmd::sph::Communicator::ExchangeTotals x1 = cmd::sph::Communicator::exchange_totals();
     const double cpu = comm.sum(static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC);
     const double wall = comm.max(wall_mine);
     const double bytes = comm.sum(static_cast<double>(sim.bytes_sent() - bytes0));
@@ -74,6 +76,12 @@ int main(int argc, char** argv) {
                              comm.sum(t1.communication - t0.communication)};
     const double pairs = comm.sum(static_cast<double>(t1.pairs - t0.pairs));
     const double wall_sum = comm.sum(wall_mine);
+    // The particle exchange alone (halo and migration transfers, waiting for
+    // the partners included), per rank: mean and largest.
+    const double x_sec = comm.sum(x1.seconds - x0.seconds), x_sec_max = comm.max(x1.seconds - x0.seconds);
+    const double x_bytes = comm.sum(static_cast<double>(x1.bytes_sent - x0.bytes_sent));
+    const double x_msgs = comm.sum(static_cast<double>(x1.messages - x0.messages));
+    const double x_calls = comm.max(static_cast<double>(x1.calls - x0.calls));
     if (r == 0) {
         // On a shared machine wall time includes waiting for a core; the CPU
         // figure is the processes' own time.
@@ -103,6 +111,13 @@ int main(int argc, char** argv) {
                         "ranks): %.0f = %.1f %% of the particles; load imbalance max/mean %.3f; re-balances %d\n",
                         bytes / steps, ghosts, 100 * ghosts / static_cast<double>(nf + nb), worst_imbalance,
                         sim.rebalances() - rebalances0);
+        // One line for bench/weak_scaling.sh.
+        std::printf("exchange: %.4g s per step (mean rank; largest %.4g), %.1f %% of the step; %.4g bytes per step "
+                    "(all ranks), %.3g bytes per particle per step; %.3g messages per call per rank, %.0f calls per "
+                    "step; %.4g s per step wall\n",
+                    x_sec / P / steps, x_sec_max / steps, 100 * x_sec / wall_sum, x_bytes / steps,
+                    x_bytes / steps / static_cast<double>(nf + nb), x_calls > 0 ? x_msgs / P / x_calls : 0.0,
+                    x_calls / steps, wall / steps);
     }
     MPI_Finalize();
     return 0;

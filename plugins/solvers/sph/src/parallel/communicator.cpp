@@ -2,12 +2,14 @@
 
 #include <mpi.h>
 
+#include <chrono>
 #include <cstdlib>
 
 namespace cmd::sph {
 
 namespace {
 MPI_Comm c_of(int f) { return MPI_Comm_f2c(static_cast<MPI_Fint>(f)); }
+Communicator::ExchangeTotals totals;
 }  // namespace
 
 Communicator::Communicator(int comm_f) : serial_(false), comm_f_(comm_f) {
@@ -64,6 +66,8 @@ void Communicator::broadcast(std::string& s, int root) const {
 std::vector<char> Communicator::exchange(const std::vector<char>& send, const std::vector<std::size_t>& counts,
                                          std::vector<std::size_t>* from) const {
     const std::size_t P = static_cast<std::size_t>(size_);
+    const auto t0 = std::chrono::steady_clock::now();
+    ++totals.calls;
     if (serial_) {
         if (from) *from = {send.size()};
         return send;
@@ -83,8 +87,13 @@ std::vector<char> Communicator::exchange(const std::vector<char>& send, const st
         from->resize(P);
         for (std::size_t r = 0; r < P; ++r) (*from)[r] = static_cast<std::size_t>(rc[r]);
     }
+    totals.bytes_sent += ns - static_cast<std::size_t>(sc[static_cast<std::size_t>(rank_)]);
+    totals.messages += P - 1;
+    totals.seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     return recv;
 }
+
+Communicator::ExchangeTotals Communicator::exchange_totals() { return totals; }
 
 void Communicator::barrier() const {
     if (!serial_) MPI_Barrier(c_of(comm_f_));

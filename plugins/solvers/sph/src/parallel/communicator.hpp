@@ -42,6 +42,14 @@ public:
     // with the byte count from each rank in *from.
     std::vector<char> exchange(const std::vector<char>& send, const std::vector<std::size_t>& counts,
                                std::vector<std::size_t>* from) const;
+    // What this process's exchange() calls did since it started (halo and
+    // migration alike): calls, bytes sent to other ranks, messages to other
+    // ranks, and the seconds spent inside (waiting for the partners included).
+    struct ExchangeTotals {
+        std::uint64_t calls = 0, bytes_sent = 0, messages = 0;
+        double seconds = 0;
+    };
+    static ExchangeTotals exchange_totals();
     void barrier() const;
     // Error agreement: every rank passes its own error ("" for none); all get
     // the message of the lowest rank that had one ("" when none had).
