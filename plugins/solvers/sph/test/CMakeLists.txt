@@ -25,3 +25,9 @@ cmd_add_test(NAME sph_wall_pressure_test SOURCES test_wall_pressure.cpp LIBRARIE
 cmd_add_test(NAME sph_wall_pressure_long_test SOURCES test_wall_pressure.cpp LIBRARIES cmd_sph_engine cmd_sph_validation
              LABELS long TIMEOUT 3000)
 target_compile_definitions(sph_wall_pressure_long_test PRIVATE SPH_LONG=1)
+# The particle exchange: every byte in order, in pieces of a few bytes too (issue 15 item 6).
+cmd_add_test(NAME sph_exchange_test SOURCES test_exchange.cpp LIBRARIES cmd_sph_engine cmd_sph_validation
+             MPI_RANKS 1 2 3 4 MPI_MAIN)
+# More than INT_MAX bytes for real, 2 ranks, about 4.3 GiB.
+cmd_add_test(NAME sph_exchange_large_test SOURCES test_exchange_large.cpp LIBRARIES cmd_sph_engine MPI_RANKS 2 MPI_MAIN
+             LABELS long TIMEOUT 600)

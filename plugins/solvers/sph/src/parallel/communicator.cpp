@@ -2,8 +2,11 @@
 
 #include <mpi.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdlib>
+#include <cstring>
+#include <limits>
 
 namespace cmd::sph {
 
@@ -63,6 +66,101 @@ void Communicator::broadcast(std::string& s, int root) const {
     if (n) MPI_Bcast(s.data(), static_cast<int>(n), MPI_CHAR, root, c_of(comm_f_));
 }
 
+std::vector<double> Communicator::allgather(const double* v, std::size_t n) const {
+    std::vector<double> all(n * static_cast<std::size_t>(size_));
+    if (serial_) {
+        std::copy(v, v + n, all.begin());
+        return all;
+    }
+    MPI_Allgather(v, static_cast<int>(n), MPI_DOUBLE, all.data(), static_cast<int>(n), MPI_DOUBLE, c_of(comm_f_));
+    return all;
+}
+
+namespace {
+std::size_t max_message_bytes = static_cast<std::size_t>(std::numeric_limits<int>::max());
+constexpr int kCountTag = 7301, kDataTag = 7302;  // the exchange's own tags on the solver's communicator
+
+double since(std::chrono::steady_clock::time_point t0) {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// Posts the receives or sends of `bytes` bytes at `at` with `peer`, in
+// messages of at most max_message_bytes (MPI keeps messages between two ranks
+// with one tag in order, so the pieces arrive where they were sent from).
+void post_pieces(bool receive, char* at, std::size_t bytes, int peer, MPI_Comm c, std::vector<MPI_Request>& req) {
+    for (std::size_t off = 0; off < bytes; off += max_message_bytes) {
+        const int n = static_cast<int>(std::min(max_message_bytes, bytes - off));
+        req.emplace_back();
+        if (receive)
+            MPI_Irecv(at + off, n, MPI_BYTE, peer, kDataTag, c, &req.back());
+        else
+            MPI_Isend(at + off, n, MPI_BYTE, peer, kDataTag, c, &req.back());
+    }
+}
+
+// The data transfer once both ends know the counts: per peer k, sc[k] bytes
+// from `send` (consecutive in peer order) and rc[k] bytes into the result.
+std::vector<char> transfer(const std::vector<char>& send, const std::vector<std::size_t>& sc,
+                           const std::vector<std::size_t>& rc, const std::vector<int>& peers, int me, MPI_Comm c) {
+    std::size_t nr = 0;
+    for (std::size_t v : rc) nr += v;
+    std::vector<char> recv(nr);
+    std::vector<MPI_Request> req;
+    std::size_t so = 0, ro = 0, own_s = 0, own_r = 0, own_n = 0;
+    for (std::size_t k = 0; k < peers.size(); ++k) {
+        if (peers[k] == me) {
+            own_s = so, own_r = ro, own_n = sc[k];
+        } else {
+            post_pieces(true, recv.data() + ro, rc[k], peers[k], c, req);
+            post_pieces(false, const_cast<char*>(send.data()) + so, sc[k], peers[k], c, req);
+            totals.bytes_sent += sc[k];
+            ++totals.messages;
+        }
+        so += sc[k], ro += rc[k];
+    }
+    if (own_n) std::memcpy(recv.data() + own_r, send.data() + own_s, own_n);
+    MPI_Waitall(static_cast<int>(req.size()), req.data(), MPI_STATUSES_IGNORE);
+    return recv;
+}
+}  // namespace
+
+std::size_t Communicator::max_message() { return max_message_bytes; }
+void Communicator::set_max_message(std::size_t bytes) {
+    max_message_bytes = std::clamp<std::size_t>(bytes, 1, static_cast<std::size_t>(std::numeric_limits<int>::max()));
+}
+
+std::vector<char> Communicator::exchange(const std::vector<char>& send, const std::vector<std::size_t>& counts,
+                                         const std::vector<int>& peers, std::vector<std::size_t>* from) const {
+    const auto t0 = std::chrono::steady_clock::now();
+    ++totals.calls;
+    std::vector<std::size_t> rc(peers.size(), 0);
+    if (serial_) {
+        // Only this rank can be a peer.
+        if (from) *from = std::vector<std::size_t>(peers.size(), send.size());
+        return send;
+    }
+    // The counts, 64-bit, with every peer (this rank's own is its own).
+    std::vector<std::uint64_t> out(counts.begin(), counts.end()), in(peers.size(), 0);
+    std::vector<MPI_Request> req;
+    req.reserve(2 * peers.size());
+    for (std::size_t k = 0; k < peers.size(); ++k) {
+        if (peers[k] == rank_) {
+            in[k] = out[k];
+            continue;
+        }
+        req.emplace_back();
+        MPI_Irecv(&in[k], 1, MPI_UINT64_T, peers[k], kCountTag, c_of(comm_f_), &req.back());
+        req.emplace_back();
+        MPI_Isend(&out[k], 1, MPI_UINT64_T, peers[k], kCountTag, c_of(comm_f_), &req.back());
+    }
+    MPI_Waitall(static_cast<int>(req.size()), req.data(), MPI_STATUSES_IGNORE);
+    for (std::size_t k = 0; k < peers.size(); ++k) rc[k] = static_cast<std::size_t>(in[k]);
+    std::vector<char> recv = transfer(send, counts, rc, peers, rank_, c_of(comm_f_));
+    if (from) *from = std::move(rc);
+    totals.seconds += since(t0);
+    return recv;
+}
+
 std::vector<char> Communicator::exchange(const std::vector<char>& send, const std::vector<std::size_t>& counts,
                                          std::vector<std::size_t>* from) const {
     const std::size_t P = static_cast<std::size_t>(size_);
@@ -72,24 +170,21 @@ std::vector<char> Communicator::exchange(const std::vector<char>& send, const st
         if (from) *from = {send.size()};
         return send;
     }
-    std::vector<int> sc(P), rc(P), sd(P), rd(P);
-    for (std::size_t r = 0; r < P; ++r) sc[r] = static_cast<int>(counts[r]);
-    MPI_Alltoall(sc.data(), 1, MPI_INT, rc.data(), 1, MPI_INT, c_of(comm_f_));
-    std::size_t ns = 0, nr = 0;
-    for (std::size_t r = 0; r < P; ++r) {
-        sd[r] = static_cast<int>(ns), ns += static_cast<std::size_t>(sc[r]);
-        rd[r] = static_cast<int>(nr), nr += static_cast<std::size_t>(rc[r]);
-    }
-    std::vector<char> recv(nr);
-    MPI_Alltoallv(send.data(), sc.data(), sd.data(), MPI_BYTE, recv.data(), rc.data(), rd.data(), MPI_BYTE,
-                  c_of(comm_f_));
-    if (from) {
-        from->resize(P);
-        for (std::size_t r = 0; r < P; ++r) (*from)[r] = static_cast<std::size_t>(rc[r]);
-    }
-    totals.bytes_sent += ns - static_cast<std::size_t>(sc[static_cast<std::size_t>(rank_)]);
-    totals.messages += P - 1;
-    totals.seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    std::vector<std::uint64_t> sc(counts.begin(), counts.end()), rc(P, 0);
+    MPI_Alltoall(sc.data(), 1, MPI_UINT64_T, rc.data(), 1, MPI_UINT64_T, c_of(comm_f_));
+    // Only the ranks with something to send or receive take part (and this
+    // rank, for its own part).
+    std::vector<int> peers;
+    std::vector<std::size_t> ps, pr;
+    for (std::size_t r = 0; r < P; ++r)
+        if (sc[r] || rc[r] || static_cast<int>(r) == rank_) {
+            peers.push_back(static_cast<int>(r));
+            ps.push_back(static_cast<std::size_t>(sc[r]));
+            pr.push_back(static_cast<std::size_t>(rc[r]));
+        }
+    std::vector<char> recv = transfer(send, ps, pr, peers, rank_, c_of(comm_f_));
+    if (from) from->assign(rc.begin(), rc.end());
+    totals.seconds += since(t0);
     return recv;
 }
 

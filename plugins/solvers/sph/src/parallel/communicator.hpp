@@ -4,6 +4,7 @@
 // Default-constructed it is serial: one rank, no MPI call at all, so unit
 // tests drive the solver without MPI_Init. Only the files of src/parallel/
 // include <mpi.h>; this header does not.
+#include <cstddef>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -36,12 +37,33 @@ public:
     // Exclusive prefix sum over ranks (rank r gets the sum of ranks 0..r-1).
     std::uint64_t exscan(std::uint64_t v) const;
     void broadcast(std::string& s, int root) const;
-    // Personalised all-to-all (halo, migration): `send` holds what goes to
-    // rank 0, then rank 1, ... (`counts[r]` bytes each; the own rank's part is
-    // copied); returns what every rank sent here, concatenated in rank order,
-    // with the byte count from each rank in *from.
+    // The personalised exchange of particle records (halo, migration), the
+    // one way the solver moves particles between ranks. Point-to-point
+    // (MPI_Isend/Irecv): the byte counts first as 64-bit integers, then the
+    // data in messages of at most max_message() bytes each, so no MPI count
+    // overflows an int however large a transfer is (issue 15 item 6).
+    //
+    // With the ranks that exchange: `peers` lists them in ascending order
+    // without repeats (it may hold this rank, whose part is copied), and the
+    // relation is symmetric (q names this rank whenever this rank names q).
+    // `send` holds the parts for peers[0], peers[1], ... (`counts[k]` bytes
+    // each); returns what the peers sent here, concatenated in the order of
+    // `peers`, with the byte count from each in *from.
+    std::vector<char> exchange(const std::vector<char>& send, const std::vector<std::size_t>& counts,
+                               const std::vector<int>& peers, std::vector<std::size_t>* from) const;
+    // Any rank to any rank (start-up and re-balance, where a whole share can
+    // move): `counts` per rank (size() of them); the senders are found by an
+    // all-to-all of the 64-bit counts, the data then go point-to-point as
+    // above between the ranks that have something to send. Returns what
+    // every rank sent here in rank order, the byte counts in *from (per rank).
     std::vector<char> exchange(const std::vector<char>& send, const std::vector<std::size_t>& counts,
                                std::vector<std::size_t>* from) const;
+    // The largest message exchange() sends in one piece, bytes: INT_MAX.
+    // Tests lower it to exercise the splitting with small transfers.
+    static std::size_t max_message();
+    static void set_max_message(std::size_t bytes);
+    // One vector of `n` doubles from every rank, in rank order (n * size()).
+    std::vector<double> allgather(const double* v, std::size_t n) const;
     // What this process's exchange() calls did since it started (halo and
     // migration alike): calls, bytes sent to other ranks, messages to other
     // ranks, and the seconds spent inside (waiting for the partners included).

@@ -1,7 +1,8 @@
 #include "parallel/halo_exchange.hpp"
 
-
+#include <algorithm>
 #include <cstring>
+#include <limits>
 
 namespace cmd::sph {
 
@@ -9,9 +10,48 @@ void HaloPlan::build(const ParticleSet& p, const TreeDecomposition& d, const Per
                      const Communicator& comm, double fluid_extra) {
     comm_ = comm;
     const int P = comm.size(), me = comm.rank();
-    send_.assign(static_cast<std::size_t>(P), {});
     for (int a = 0; a < 3; ++a) period_[a] = per.periodic[a] ? per.hi[a] - per.lo[a] : 0.0;
     const double* c[3] = {p.x.data(), p.y.data(), p.z.data()};
+    const double far = std::max(reach_all, reach_all + fluid_extra);
+    // The peers. Rank q can send to part r only if its particles' bounding
+    // box, shifted by some period (none for r = q), comes within the farthest
+    // reach of r's box: a necessary condition for the test per particle
+    // below (rounding is monotone, so the box's corner is never farther than
+    // a particle inside it). Every rank evaluates it for every pair from the
+    // same numbers, so the peers agree; empty messages where a peer has
+    // nothing to send.
+    {
+        constexpr double inf = std::numeric_limits<double>::infinity();
+        double bb[6] = {inf, inf, inf, -inf, -inf, -inf};
+        for (std::size_t i = 0; i < p.n_local; ++i)
+            for (int a = 0; a < 3; ++a) bb[a] = std::min(bb[a], c[a][i]), bb[3 + a] = std::max(bb[3 + a], c[a][i]);
+        const std::vector<double> all = comm.allgather(bb, 6);
+        const double far2 = far * far * (1 + 1e-9);
+        auto reaches = [&](int q, int r) {
+            const double* b = &all[6 * static_cast<std::size_t>(q)];
+            if (!(b[0] <= b[3])) return false;  // no particles
+            const PartBox& t = d.box(r);
+            for (int sx = -1; sx <= 1; ++sx)
+                for (int sy = -1; sy <= 1; ++sy)
+                    for (int sz = -1; sz <= 1; ++sz) {
+                        const int s[3] = {sx, sy, sz};
+                        bool ok = q != r || sx || sy || sz;
+                        double d2 = 0;
+                        for (int a = 0; a < 3 && ok; ++a) {
+                            if (s[a] && !per.periodic[a]) ok = false;
+                            const double lo = b[a] + s[a] * period_[a], hi = b[3 + a] + s[a] * period_[a];
+                            const double g = std::max({t.lo[a] - hi, 0.0, lo - t.hi[a]});
+                            d2 += g * g;
+                        }
+                        if (ok && d2 < far2) return true;
+                    }
+            return false;
+        };
+        peers_.clear();
+        for (int r = 0; r < P; ++r)
+            if (r == me || reaches(me, r) || reaches(r, me)) peers_.push_back(r);
+    }
+    send_.assign(peers_.size(), {});
     // A particle's images: itself and, near a periodic side, its copies one
     // period away (near both sides of a short period, both; and the corner
     // combinations).
@@ -41,15 +81,15 @@ void HaloPlan::build(const ParticleSet& p, const TreeDecomposition& d, const Per
         for (int s = 0; s < ns; ++s) {
             const double q[3] = {c[0][i] + shifts[s][0] * period_[0], c[1][i] + shifts[s][1] * period_[1],
                                  c[2][i] + shifts[s][2] * period_[2]};
-            for (int r = 0; r < P; ++r) {
+            for (std::size_t k = 0; k < peers_.size(); ++k) {
+                const int r = peers_[k];
                 if (r == me && s == 0) continue;
                 if (d.distance2(r, q[0], q[1], q[2]) < r2)
-                    send_[static_cast<std::size_t>(r)].push_back({static_cast<std::uint32_t>(i), shifts[s]});
+                    send_[k].push_back({static_cast<std::uint32_t>(i), shifts[s]});
             }
         }
     }
     n_recv_total_ = 0;
-    recv_count_.assign(static_cast<std::size_t>(P), 0);
 }
 
 template <class Pack, class Unpack>
@@ -65,9 +105,9 @@ void HaloPlan::transfer(std::size_t rb, Pack&& pack, Unpack&& unpack) const {
             pack(e.index, e.shift[0] * period_[0], e.shift[1] * period_[1], e.shift[2] * period_[2], o);
             o += rb;
         }
-        if (static_cast<int>(r) != comm_.rank()) bytes_sent_ += counts[r];
+        if (peers_[r] != comm_.rank()) bytes_sent_ += counts[r];
     }
-    const std::vector<char> in = comm_.exchange(send_buffer_, counts, nullptr);
+    const std::vector<char> in = comm_.exchange(send_buffer_, counts, peers_, nullptr);
     for (std::size_t k = 0; k * rb < in.size(); ++k) unpack(k, in.data() + k * rb);
 }
 

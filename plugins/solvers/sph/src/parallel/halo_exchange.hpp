@@ -7,6 +7,11 @@
 // pressure) of the same ghosts in the same order, e.g. after the predictor.
 // Ghosts are appended in rank order, and a rank's own periodic images are
 // among them, so one rank and many ranks visit the same pairs.
+// Only neighbouring parts exchange (issue 15 item 6): build() finds the peers,
+// the ranks whose particles can be within reach of this part or whose part
+// this rank's particles can reach, from every rank's particle bounding box
+// (one allgather of 6 numbers a rank) and the decomposition's part boxes,
+// periodic images included; the transfers are point-to-point with them.
 #include <array>
 #include <cstdint>
 #include <vector>
@@ -41,6 +46,9 @@ public:
     void update_density(ParticleSet& p) const;
 
     std::size_t ghosts() const { return n_recv_total_; }
+    // The ranks this rank exchanges with, ascending, itself included (empty
+    // before the first build); symmetric over the ranks.
+    const std::vector<int>& peers() const { return peers_; }
     // Bytes this rank sent to other ranks since construction.
     std::uint64_t bytes_sent() const { return bytes_sent_; }
 
@@ -54,8 +62,8 @@ private:
 
     Communicator comm_;  // a copy (a small value): the plan never refers to its builder
     std::array<double, 3> period_{};
-    std::vector<std::vector<Entry>> send_;  // per destination rank (own rank: periodic images)
-    std::vector<int> recv_count_;           // per source rank
+    std::vector<int> peers_;
+    std::vector<std::vector<Entry>> send_;  // per peer (own rank: periodic images)
     std::size_t n_recv_total_ = 0;
     mutable std::uint64_t bytes_sent_ = 0;
     mutable std::vector<char> send_buffer_;  // kept between transfers: no allocation once grown

@@ -1,11 +1,13 @@
 #include "parallel/particle_migration.hpp"
 
 
+#include <algorithm>
 #include <stdexcept>
 
 namespace cmd::sph {
 
-std::size_t migrate_particles(ParticleSet& p, const TreeDecomposition& d, const Communicator& comm) {
+std::size_t migrate_particles(ParticleSet& p, const TreeDecomposition& d, const Communicator& comm,
+                              const std::vector<int>* peers) {
     if (p.n_ghost() != 0) throw std::logic_error("migrate_particles: ghosts present");
     if (comm.size() == 1) return 0;
     const int me = comm.rank();
@@ -31,7 +33,21 @@ std::size_t migrate_particles(ParticleSet& p, const TreeDecomposition& d, const 
         keep[i] = 0;
     }
     std::vector<int>().swap(owner);
-    const std::vector<char> in = comm.exchange(send, counts, nullptr);
+    // Over the peers when every destination of every rank is one of its peers.
+    bool to_peers = peers != nullptr && !peers->empty();
+    if (to_peers) {
+        for (std::size_t r = 0; r < P && to_peers; ++r)
+            to_peers = counts[r] == 0 || std::binary_search(peers->begin(), peers->end(), static_cast<int>(r));
+        to_peers = comm.max(static_cast<std::int64_t>(!to_peers)) == 0;
+    }
+    std::vector<char> in;
+    if (to_peers) {
+        std::vector<std::size_t> pc;  // counts per peer: the send buffer is in rank order, so in peer order too
+        for (int r : *peers) pc.push_back(counts[static_cast<std::size_t>(r)]);
+        in = comm.exchange(send, pc, *peers, nullptr);
+    } else {
+        in = comm.exchange(send, counts, nullptr);
+    }
     std::vector<char>().swap(send);
     if (sent) p.compact_local(keep);
     for (std::size_t k = 0; k * rb < in.size(); ++k) p.append(in.data() + k * rb);

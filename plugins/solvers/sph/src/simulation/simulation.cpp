@@ -284,7 +284,8 @@ void Simulation::update_totals() {
 }
 
 void Simulation::migrate_and_balance() {
-    migration_bytes_ += ParticleSet::record_bytes() * migrate_particles(parts_, tree_, comm_);
+    // The step's halo peers (built on this tree): a step's particles move to neighbouring parts.
+    migration_bytes_ += ParticleSet::record_bytes() * migrate_particles(parts_, tree_, comm_, &halo_.peers());
     update_totals();
     if (comm_.size() == 1 || totals_.balance >= cfg_.rebalance_ratio) return;
     // Re-balance (SPEC 11) when R = min n_i / max n_j < R0; when the last
