@@ -38,3 +38,9 @@ add_test(NAME sph_parallel_test_np_2_portable
 set_tests_properties(sph_parallel_test_np_2_portable PROPERTIES
                      ENVIRONMENT "CMDHUB_SPH_SIMD=portable;OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1"
                      TIMEOUT 900 PROCESSORS 2)
+# The particle exchange: every byte in order, in pieces of a few bytes too (issue 15 item 6).
+cmd_add_test(NAME sph_exchange_test SOURCES test_exchange.cpp LIBRARIES cmd_sph_engine cmd_sph_validation
+             MPI_RANKS 1 2 3 4 MPI_MAIN)
+# More than INT_MAX bytes for real, 2 ranks, about 4.3 GiB.
+cmd_add_test(NAME sph_exchange_large_test SOURCES test_exchange_large.cpp LIBRARIES cmd_sph_engine MPI_RANKS 2 MPI_MAIN
+             LABELS long TIMEOUT 600)
