@@ -36,6 +36,8 @@ add_library(cmd_sph_validation STATIC validation/validation_models.cpp)
 target_include_directories(cmd_sph_validation PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/validation)
 target_link_libraries(cmd_sph_validation PUBLIC cmdhub_core)
 target_compile_options(cmd_sph_validation PRIVATE -Wall -Wextra)
+# Published reference data the validation cases compare with (validation/data/README.md).
+target_compile_definitions(cmd_sph_validation PRIVATE CMDHUB_SPH_VALIDATION_DATA="${CMAKE_CURRENT_SOURCE_DIR}/validation/data")
 
 if(CMDHUB_BUILD_TESTS)
   add_subdirectory(test)

@@ -25,3 +25,7 @@ cmd_add_test(NAME sph_wall_pressure_test SOURCES test_wall_pressure.cpp LIBRARIE
 cmd_add_test(NAME sph_wall_pressure_long_test SOURCES test_wall_pressure.cpp LIBRARIES cmd_sph_engine cmd_sph_validation
              LABELS long TIMEOUT 3000)
 target_compile_definitions(sph_wall_pressure_long_test PRIVATE SPH_LONG=1)
+# Tsunami forcing (issue 17): inflow boundaries, wave makers, initial waves.
+cmd_add_test(NAME sph_forcing_test SOURCES test_forcing.cpp LIBRARIES cmd_sph_engine cmd_sph_validation TIMEOUT 900)
+add_executable(sph_explore_forcing explore_forcing.cpp)
+target_link_libraries(sph_explore_forcing PRIVATE cmd_sph_engine cmd_sph_validation GTest::gtest)

@@ -258,3 +258,165 @@ const std::vector<LobovskySensor>& lobovsky_sensors() {
 }
 
 }  // namespace cmd::sph
+
+namespace cmd::sph {
+
+ParticleData flume_model(const FlumeSpec& s) {
+    ParticleData p;
+    const double d0 = s.d0(), d = s.depth;
+    const bool beach = s.cot_beta > 0;
+    const double X0 = beach ? d * s.cot_beta : -kInf;  // the beach's toe
+    const double sb = beach ? 1.0 / std::sqrt(1.0 + s.cot_beta * s.cot_beta) : 0.0, cb = beach ? s.cot_beta * sb : 1.0;
+    const bool sea_wall = s.sea_end != FlumeSpec::SeaEnd::Open;
+    const std::int32_t sea_group = s.sea_end == FlumeSpec::SeaEnd::Paddle ? kPaddle : kTankWalls;
+    std::uint64_t id = 1;
+    auto lattice = [d0](double x) { return std::floor(x / d0); };  // cell index of x
+    auto push_b = [&](double x, double z, std::int32_t g, double nx, double nz) {
+        p.push(x, 0, z, kBoundary, id++, g);
+        p.normal_x.push_back(nx), p.normal_y.push_back(0), p.normal_z.push_back(nz);
+    };
+    // Water.
+    for (long i = static_cast<long>(lattice(s.x_land)); (i + 0.5) * d0 < s.x_sea; ++i) {
+        const double x = (i + 0.5) * d0;
+        if (x < s.x_land + (beach ? 0.0 : 0.0)) continue;
+        for (long k = 0;; ++k) {
+            const double z = -(k + 0.5) * d0;
+            if (z < s.bed(x)) break;
+            p.push(x, 0, z, kFluid, id++, kFluidBody);
+            p.normal_x.push_back(0), p.normal_y.push_back(0), p.normal_z.push_back(0);
+        }
+    }
+    // The flat floor: from the toe (or the land wall) to the sea end (and on under a buffer or a wall).
+    const double floor_end = s.x_sea + (sea_wall ? s.layers * d0 : s.floor_beyond);
+    const double floor_start = beach ? X0 : s.x_land - s.layers * d0;
+    for (long i = static_cast<long>(lattice(floor_start)); (i + 0.5) * d0 < floor_end; ++i) {
+        const double x = (i + 0.5) * d0;
+        if (x < floor_start) continue;
+        for (int l = 0; l < s.layers; ++l) {
+            const double z = -d - (l + 0.5) * d0;
+            // The normal: to the nearest point of the water's side (the floor, or a wall's corner).
+            double nx = 0;
+            if (!beach && x < s.x_land) nx = s.x_land - x;
+            if (sea_wall && x > s.x_sea) nx = s.x_sea - x;
+            push_b(x, z, kTankWalls, nx, -d - z);
+        }
+    }
+    // The beach: rows parallel to its surface, from the toe landward to x_land.
+    if (beach) {
+        for (long m = 0;; ++m) {
+            const double zeta = (m + 0.5) * d0;  // along the slope from the toe
+            const double xs = X0 - zeta * cb, zs = -d + zeta * sb;  // on the surface
+            if (xs < s.x_land) break;
+            for (int l = 0; l < s.layers; ++l) {
+                const double off = (l + 0.5) * d0;
+                // Below the surface along its normal (sin beta, cos beta), which points into the water.
+                push_b(xs - off * sb, zs - off * cb, kTankWalls, off * sb, off * cb);
+            }
+        }
+    }
+    // Walls: the land wall of a flat channel, the sea wall or paddle.
+    const double top = s.wall_top;
+    auto wall = [&](double x_face, int dir, std::int32_t g) {
+        // Columns behind the face (dir -1: the wall is at x < x_face), from the floor up to `top`.
+        for (int l = 0; l < s.layers; ++l) {
+            const double x = x_face + dir * (l + 0.5) * d0;
+            for (long k = 0;; ++k) {
+                const double z = -d + (k + 0.5) * d0;
+                if (z > top) break;
+                push_b(x, z, g, x_face - x, 0);
+            }
+        }
+    };
+    if (!beach) wall(s.x_land, -1, kTankWalls);
+    if (sea_wall) wall(s.x_sea, +1, sea_group);
+    return p;
+}
+
+double shoreline_elevation(const ParticleData& p, const FlumeSpec& s) {
+    const double d0 = s.d0(), touch = 1.5 * d0;
+    // Fluid particles by x; those touching the bed, landward first: the first with a fluid neighbour.
+    std::vector<std::size_t> fluid;
+    for (std::size_t i = 0; i < p.size(); ++i)
+        if (p.kind[i] == kFluid) fluid.push_back(i);
+    std::sort(fluid.begin(), fluid.end(), [&](std::size_t a, std::size_t b) { return p.x[a] < p.x[b]; });
+    for (std::size_t q = 0; q < fluid.size(); ++q) {
+        const std::size_t a = fluid[q];
+        if (p.z[a] - s.bed(p.x[a]) >= touch) continue;
+        bool company = false;
+        for (std::size_t r = q; r-- > 0 && p.x[fluid[r]] > p.x[a] - touch && !company;) {
+            const double dx = p.x[a] - p.x[fluid[r]], dz = p.z[a] - p.z[fluid[r]];
+            company = dx * dx + dz * dz < touch * touch;
+        }
+        for (std::size_t r = q + 1; r < fluid.size() && p.x[fluid[r]] < p.x[a] + touch && !company; ++r) {
+            const double dx = p.x[a] - p.x[fluid[r]], dz = p.z[a] - p.z[fluid[r]];
+            company = dx * dx + dz * dz < touch * touch;
+        }
+        if (company) return s.bed(p.x[a]);
+    }
+    return std::nan("");
+}
+
+double surface_elevation(const ParticleData& p, const FlumeSpec& s, double x) {
+    const double d0 = s.d0();
+    double depth = 0;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+        if (p.kind[i] != kFluid) continue;
+        const double r = std::abs(p.x[i] - x);
+        if (r < d0) depth += d0 * d0 * (1.0 - r / d0) / d0;
+    }
+    return s.bed(x) + depth;
+}
+
+}  // namespace cmd::sph
+
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+namespace cmd::sph {
+
+namespace {
+// validation/data/synolakis/NAME: rows of numbers, # comments and text lines skipped.
+std::vector<std::vector<double>> read_table(const std::string& name) {
+    const std::string path = std::string(CMDHUB_SPH_VALIDATION_DATA) + "/synolakis/" + name;
+    std::ifstream in(path);
+    if (!in) throw std::runtime_error(path + ": cannot open (Synolakis 1987 data)");
+    std::vector<std::vector<double>> rows;
+    for (std::string line; std::getline(in, line);) {
+        if (line.empty() || line[0] == '#') continue;
+        // Every field a number (strtod reads NaN, the data's dry land).
+        std::istringstream w(line);
+        std::vector<double> r;
+        bool all = true;
+        for (std::string f; w >> f;) {
+            char* end = nullptr;
+            const double v = std::strtod(f.c_str(), &end);
+            all = all && end == f.c_str() + f.size();
+            r.push_back(v);
+        }
+        if (!r.empty() && all) rows.push_back(r);
+    }
+    return rows;
+}
+}  // namespace
+
+const std::vector<RunupPoint>& synolakis_lab_runup() {
+    static const std::vector<RunupPoint> v = [] {
+        std::vector<RunupPoint> out;
+        for (const auto& r : read_table("lab_runup.txt"))
+            if (r.size() >= 3) out.push_back({r[0], r[1], r[2]});
+        return out;
+    }();
+    return v;
+}
+
+std::vector<ProfilePoint> synolakis_lab_profile(double case_H, int t) {
+    const std::string name = std::string(case_H > 0.1 ? "H0.3" : "H0.0185") + "_t" + std::to_string(t) + ".txt";
+    std::vector<ProfilePoint> out;
+    for (const auto& r : read_table(name))
+        if (r.size() >= 2) out.push_back({r[0], r[1]});
+    std::sort(out.begin(), out.end(), [](const ProfilePoint& a, const ProfilePoint& b) { return a.x < b.x; });
+    return out;
+}
+
+}  // namespace cmd::sph

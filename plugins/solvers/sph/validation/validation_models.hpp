@@ -2,6 +2,8 @@
 // Particle models of the validation cases (SPEC 12) and their analytic or
 // published reference values. Used by the tests, the benchmark and
 // tools/sph-validation, so every figure is made from the same geometry.
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -116,5 +118,70 @@ constexpr double kLobovskyTankOverH = 1610.0 / 300.0;
 // The 2D dam-break model for it: column a x 2a (`per_a` particles per a)
 // in a tank `length_a` a long with walls 2.5 a high.
 ParticleData dam_break_model(double a, int per_a, double length_a, bool two_d, int ny = 0);
+
+}  // namespace cmd::sph
+
+namespace cmd::sph {
+
+// Tsunami cases (issue 17): a 2D flume in the x-z plane (y = 0) in the NTHMP
+// benchmarks' frame (Synolakis 1987): x positive seaward, the still surface
+// at z = 0, still water `depth` deep over a flat floor, and optionally a
+// plane beach of slope 1 : cot_beta rising landward from its toe at
+// x = depth cot_beta, the initial shoreline at x = 0.
+//
+// The lattice has d0 = depth / per_depth, fluid particles at x = (i + 1/2)
+// d0, z = -(k + 1/2) d0, kept where their centre is above the bed (over the
+// beach the water's first particles then lie 0 .. d0 above it, d0/2 on
+// average, as over the flat floor). Boundary particles: the flat floor's
+// `layers` rows d0/2, 3 d0/2, ... below z = -depth; the beach's rows on the
+// beach's own lattice, d0 apart along the slope, d0/2, 3 d0/2, ... below its
+// surface; walls `layers` columns thick. Every boundary particle carries its
+// normal (to the nearest point of the water's side), for sph.boundary = mdbc.
+constexpr std::int32_t kPaddle = 3;  // the paddle's boundary group
+
+struct FlumeSpec {
+    double depth = 1.0;      // still-water depth d, m
+    int per_depth = 10;      // particles per depth
+    double x_land = -20;     // landward end of the model, m (a wall there when there is no beach)
+    double x_sea = 20;       // seaward end of the water, m
+    double cot_beta = 0;     // beach slope; 0: no beach (a flat channel)
+    enum class SeaEnd { Open, Wall, Paddle } sea_end = SeaEnd::Open;
+    double floor_beyond = 0.5;  // Open: the floor runs on this far beyond x_sea (under an inflow's buffer), m
+    double wall_top = 1.0;      // walls rise this far above the still level, m
+    int layers = 3;
+    double d0() const { return depth / per_depth; }
+    // The bed's elevation at x (the beach, then the floor).
+    double bed(double x) const { return cot_beta > 0 ? std::max(-depth, -x / cot_beta) : -depth; }
+};
+ParticleData flume_model(const FlumeSpec& s);
+
+// The shoreline's elevation in a flume snapshot: the bed's elevation under
+// the landward-most fluid particle that touches the bed (centre within 1.5 d0
+// of it) and is not alone (another fluid particle within 1.5 d0): spray and
+// lone particles do not count. NaN when no particle touches the beach.
+double shoreline_elevation(const ParticleData& p, const FlumeSpec& s);
+
+// The water surface elevation at x: the bed plus the water's depth there,
+// sum over fluid particles of their volume d0^2 times a tent of half-width d0
+// in x (so a column of n particles reads n d0); the bed where it is dry.
+double surface_elevation(const ParticleData& p, const FlumeSpec& s, double x);
+
+// Synolakis (1987) / NTHMP benchmarks 1 and 4 (../shared/tsunami-validation-data,
+// copied to validation/data/synolakis/): the laboratory's maximum run-up
+// (H/d, R/d) and the measured surface profiles (x/d, eta/d) at t/T.
+struct RunupPoint { double H, R, depth_cm; };
+const std::vector<RunupPoint>& synolakis_lab_runup();
+struct ProfilePoint { double x, eta; };
+// `case_H` 0.3 (t/T 15, 20, 25, 30) or 0.0185 (t/T 30, 40, 50, 60, 70); throws if absent.
+std::vector<ProfilePoint> synolakis_lab_profile(double case_H, int t_over_T);
+// Synolakis' run-up law for non-breaking waves: R/d = 2.831 sqrt(cot beta) (H/d)^(5/4).
+inline double synolakis_runup_law(double H_over_d, double cot_beta) {
+    return 2.831 * std::sqrt(cot_beta) * std::pow(H_over_d, 1.25);
+}
+// The benchmark's initial wave: centred at X1 = X0 + L, L = d arccosh(sqrt(20)) / gamma,
+// gamma = sqrt(3 H / (4 d)), X0 = d cot beta.
+inline double synolakis_crest(double H_over_d, double d, double cot_beta) {
+    return d * cot_beta + d * std::acosh(std::sqrt(20.0)) / std::sqrt(0.75 * H_over_d);
+}
 
 }  // namespace cmd::sph

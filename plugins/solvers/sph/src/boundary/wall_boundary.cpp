@@ -1,9 +1,10 @@
 #include "boundary/wall_boundary.hpp"
 
+#include "boundary/corrected_interpolation.hpp"
+
 #include <algorithm>
 #include <cmath>
 
-#include <Eigen/Dense>
 
 #include "cmdhub/error.hpp"
 #include "cmdhub/particle_file.hpp"
@@ -35,25 +36,7 @@ void WallBoundary::assign(ParticleSet& p, const CellList& cells, const CubicSpli
     else if (t_ == WallTreatment::Adami) assign_adami(p, cells, kernel);
 }
 
-namespace {
-// The moments of the first-order corrected interpolation at a point
-// (English et al. 2022 eq. 7-9): with d = x_g - x_j, V_j = m_j / rho_j and
-// grad W = F d, the system
-//   [ sum V W      -sum V W d^T     ] [ rho_g      ]   [ sum m W   ]
-//   [ sum V F d    -sum V F d d^T   ] [ grad rho_g ] = [ sum m F d ],
-// from rho_j = rho_g + grad rho_g . (x_j - x_g) weighted by V W and V grad W.
-// 2D models use the x and z components (3 x 3).
-template <int N>
-struct Moments {
-    Eigen::Matrix<double, N, N> A = Eigen::Matrix<double, N, N>::Zero();
-    Eigen::Matrix<double, N, 1> b = Eigen::Matrix<double, N, 1>::Zero();
-    double hydro = 0;  // sum V W (p_j + rho_j g . (x_b - x_j)): the fluid's pressures carried to x_b
-    int n = 0;
-};
-}  // namespace
-
 void WallBoundary::assign_modified(ParticleSet& p, const CellList& cells, const CubicSplineKernel& kernel) const {
-    const double s2 = kernel.support() * kernel.support();
     const double rho0 = eos_.rho0;
     auto run = [&](auto dim_tag) {
         constexpr int N = decltype(dim_tag)::value;
@@ -61,69 +44,44 @@ void WallBoundary::assign_modified(ParticleSet& p, const CellList& cells, const 
             if (!assigns(p, i)) continue;
             const double nx = p.bnx[i], ny = p.bny[i], nz = p.bnz[i];
             const double gx = p.x[i] + 2 * nx, gy = p.y[i] + 2 * ny, gz = p.z[i] + 2 * nz;
-            Moments<N> M;
-            cells.for_each_candidate_at(gx, gy, gz, [&](std::size_t j) {
-                if (p.kind[j] != kFluid) return;
-                const double dx = gx - p.x[j], dy = gy - p.y[j], dz = gz - p.z[j];
-                const double r2 = dx * dx + dy * dy + dz * dz;
-                if (r2 >= s2) return;
-                double F, W;
-                kernel.F_W(std::sqrt(r2), F, W);
-                const double m = p.mass[j], V = m / p.rho[j];
-                Eigen::Matrix<double, N - 1, 1> d;
-                if constexpr (N == 4) d << dx, dy, dz;
-                else d << dx, dz;
-                M.A(0, 0) += V * W;
-                M.A.block(0, 1, 1, N - 1) -= V * W * d.transpose();
-                M.A.block(1, 0, N - 1, 1) += V * F * d;
-                M.A.block(1, 1, N - 1, N - 1) -= V * F * d * d.transpose();
-                M.b(0) += m * W;
-                M.b.tail(N - 1) += m * F * d;
-                M.hydro += V * W * (p.p[j] + p.rho[j] * (g_[0] * (p.x[i] - p.x[j]) + g_[1] * (p.y[i] - p.y[j]) +
-                                                        g_[2] * (p.z[i] - p.z[j])));
-                ++M.n;
-            });
+            // The ghost node's density from the water around it (corrected_interpolation.hpp,
+            // English et al. 2022 eq. 7-9): fluid particles, and an inflow's buffer particles
+            // (the water behind an open side), never boundary particles. `hydro`: sum V W
+            // (p_j + rho_j g . (x_b - x_j)), the water's pressures carried to x_b.
+            CorrectedMoments<N, 1> M;
+            double hydro = 0;
+            gather_moments(
+                M, gx, gy, gz, p, cells, kernel, [&](std::size_t j) { return p.kind[j] != kBoundary; },
+                [&](std::size_t j, double V, double W, double* vf) {
+                    vf[0] = p.mass[j];  // V rho
+                    hydro += V * W * (p.p[j] + p.rho[j] * (g_[0] * (p.x[i] - p.x[j]) + g_[1] * (p.y[i] - p.y[j]) +
+                                                           g_[2] * (p.z[i] - p.z[j])));
+                });
             double rho = rho0;
             if (M.n == 0) {
                 ++counts_.dry;
-            } else if (M.A(0, 0) < 0.1) {
+            } else if (M.shepard() < 0.1) {
                 // A ghost node at the edge of the water (kernel sum below 0.1):
                 // the fluid's pressures carried hydrostatically to the particle
                 // and averaged with the ghost's weights, never below 0 (a few
                 // drops do not pull on a wall).
-                rho = eos_.density(std::max(0.0, M.hydro / M.A(0, 0)));
+                rho = eos_.density(std::max(0.0, hydro / M.shepard()));
                 ++counts_.shepard;
             } else {
-                bool first_order = false;
-                Eigen::Matrix<double, N, 1> s;
-                const double det = M.A.determinant();
-                if (std::abs(det) >= 1e-3) {
-                    const Eigen::Matrix<double, N, N> inv = M.A.inverse();
-                    // A well-conditioned system only (scaled condition number,
-                    // DualSPHysics 5.4's test): a ghost node with fluid on one
-                    // side only gives a gradient the data do not determine.
-                    const double cond = d0_ * d0_ * M.A.cwiseAbs().rowwise().sum().maxCoeff() *
-                                        inv.cwiseAbs().rowwise().sum().maxCoeff();
-                    if (cond <= 50) {
-                        s = inv * M.b;  // rho_g, grad rho_g
-                        first_order = true;
-                    }
-                }
-                if (!first_order) {
+                const auto s = solve_first_order(M, d0_);  // rho_g, grad rho_g
+                if (!s) {
                     // Too few fluid neighbours to fit a gradient: the hydrostatic
                     // Shepard mean at the particle (Adami et al. 2012's form).
-                    rho = eos_.density(std::max(M.hydro / M.A(0, 0), -0.999 * eos_.B()));
+                    rho = eos_.density(std::max(hydro / M.shepard(), -0.999 * eos_.B()));
                     ++counts_.shepard;
                 } else if (gradient_) {
                     // rho_b = rho_g + grad rho_g . (x_b - x_g), x_b - x_g = -2 n (English et al. 2022 eq. 10).
-                    if constexpr (N == 4) rho = s(0) - 2 * (s(1) * nx + s(2) * ny + s(3) * nz);
-                    else rho = s(0) - 2 * (s(1) * nx + s(2) * nz);
+                    if constexpr (N == 4) rho = (*s)(0) - 2 * ((*s)(1) * nx + (*s)(2) * ny + (*s)(3) * nz);
+                    else rho = (*s)(0) - 2 * ((*s)(1) * nx + (*s)(2) * nz);
                     ++counts_.corrected;
                 } else {
-                    rho = s(0);
+                    rho = (*s)(0);
                     ++counts_.corrected;
-                }
-                if (first_order && !gradient_) {
                     // The ghost's pressure carried to the particle hydrostatically,
                     // p_b = p_g + rho0 g . (x_b - x_g) (DualSPHysics 5.4's mDBC
                     // "pressure cloning"): robust where the fluid's density

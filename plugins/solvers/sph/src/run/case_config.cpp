@@ -60,6 +60,39 @@ void CaseConfig::declare(OptionSet& s) {
     s.add("hazard.arrival_depth", "arrival_time: first time a cell's depth exceeds this, m", hazard_arrival_depth, 0.0);
     s.add("hazard.forces", "record the pressure force on every building (boundary group > 0) to RUN/building_forces.csv", hazard_forces, false);
     s.add("parallel.rebalance_ratio", "re-balance when min/max fluid particles per rank falls below this (multi-rank runs, issue 7)", rebalance_ratio, 0.97);
+    declare_forcing(s);
+}
+
+// The tsunami forcing's keys (issue 17; forcing/forcing_config.hpp, the README's
+// "Tsunami forcing"), each a per-instance key [SECTION.NAME] key = value.
+void CaseConfig::declare_forcing(OptionSet& s) {
+    auto key = [&](const char* name, const char* help) { s.add_repeatable(name, help, forcing_keys[name]); };
+    key("inflow.*.side", "the model side a wave comes in through: x- x+ y- y+ (2D models: x- x+); required");
+    key("inflow.*.series", "CSV file of t,eta[,u] (s, m above the still level, m/s into the model; # comments, optional header): the wave at the side; several files (space-separated) at `positions` along it are interpolated between; u not given: u = eta sqrt(g / (h + eta)); required");
+    key("inflow.*.positions", "with several series: each one's position along the side (y for x sides, x for y sides), m, increasing");
+    key("inflow.*.still-water-level", "z of the still sea surface, m; default: the top of the model's water next to the side");
+    key("inflow.*.still-water-depth", "h in u = eta sqrt(g / (h + eta)) and in the absorbing condition, m; default: each column's own, still-water level less its sea bed");
+    key("inflow.*.layers", "buffer layers outside the side (3 .. 20); default 4 (the kernel support 2.4 d0, and one more)");
+    key("inflow.*.absorb", "after-series (default): outgoing waves pass (Flather) once the series has ended; always: from the start, the series' wave coming in; never: still water after the series (reflects)");
+    key("inflow.*.density", "the buffer particles' density: hydrostatic (default) under the imposed level; extrapolated from the water inside through ghost nodes mirrored through the side (Tafuni et al. 2018, first-order corrected)");
+    key("inflow.*.time-shift", "run time at which the series' t = 0 falls, s; default 0");
+    key("paddle.*.group", "the boundary group (the particle file's group) moved as a wave maker; required");
+    key("paddle.*.trajectory", "CSV file of t,displacement (s, m from the model's position at t = 0) covering the whole run; or solitary-height");
+    key("paddle.*.solitary-height", "Goring's (1978) solitary-wave paddle: wave height H, m (with solitary-depth)");
+    key("paddle.*.solitary-depth", "Goring's paddle: still-water depth d at the paddle, m");
+    key("paddle.*.direction", "direction of the displacement (x y z); default 1 0 0");
+    key("paddle.*.start", "Goring's paddle: time its motion starts, s; default 0");
+    key("initial-wave.*.region", "the fluid region (fluid group) whose surface starts at still level + eta0(x, y); default 1");
+    key("initial-wave.*.shape", "solitary (default): eta0 = H sech^2(k (x - crest) . direction), k = sqrt(3 H / (4 d^3)); grid: eta0 from a CMD grid layer");
+    key("initial-wave.*.height", "solitary: the wave height H, m");
+    key("initial-wave.*.depth", "the still-water depth d, m (solitary: required; grid: for the long-wave velocity, else ground-layer)");
+    key("initial-wave.*.crest", "solitary: a point of the crest line at t = 0 (x y), m");
+    key("initial-wave.*.direction", "the wave's direction of travel (x y); default -1 0");
+    key("initial-wave.*.grid", "grid: the CMD file (.cmd.h5) holding eta0");
+    key("initial-wave.*.grid-layer", "grid: the layer holding eta0, m above the still level; default eta");
+    key("initial-wave.*.ground-layer", "grid: a layer of the same file with the ground elevation (the still depth for the long-wave velocity)");
+    key("initial-wave.*.velocity", "long-wave (default): u = eta sqrt(g / (h + eta)) along direction; linear: u = eta sqrt(g / h) (the NTHMP benchmarks' form); none; or a uniform vx vy vz, m/s");
+    key("initial-wave.*.still-water-level", "z of the still surface, m; default: the top of the region's water");
 }
 
 namespace {
@@ -153,6 +186,7 @@ void CaseConfig::finalize() {
         }
     }
     if (dimensions == 2 && is_periodic[1]) bad("domain.periodic", "y cannot be periodic with sph.dimensions = 2");
+    forcing = parse_forcing(forcing_keys, is_periodic, dimensions);  // issue 17
 
     groups.clear();
     for (const auto& t : boundary_velocity) {

@@ -10,6 +10,8 @@
 
 #include "cmdhub/options.hpp"
 
+#include "forcing/forcing_config.hpp"
+
 namespace cmd::sph {
 
 // What the case says about one boundary group ([boundary.GROUP]).
@@ -61,8 +63,12 @@ struct CaseConfig {
     std::string hazard_grid, hazard_grid_layer = "elevation";
     double hazard_every = 0, hazard_arrival_depth = 0;
     bool hazard_forces = false;
+    // [inflow.NAME], [paddle.NAME], [initial-wave.NAME] (issue 17, forcing/):
+    // the per-instance keys' "NAME:value" strings by key, parsed into `forcing`.
+    std::map<std::string, std::vector<std::string>> forcing_keys;
 
     void declare(OptionSet& set);
+    void declare_forcing(OptionSet& set);
     // Checks values and their combinations; throws OptionError naming the key.
     // Fills the derived fields below.
     void finalize();
@@ -71,6 +77,7 @@ struct CaseConfig {
     std::array<bool, 3> is_periodic{false, false, false};
     std::array<bool, 6> is_open{};  // x-, x+, y-, y+, z-, z+
     std::map<std::int32_t, BoundaryGroup> groups;
+    ForcingConfig forcing;
     double sound_speed() const { return c0 > 0 ? c0 : 10.0 * max_speed; }
 };
 

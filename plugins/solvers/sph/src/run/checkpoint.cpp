@@ -77,6 +77,8 @@ RunStart load_start(const CaseConfig& cfg, const fs::path& model, const Communic
             meta.snapshots.push_back(
                 {e.at("time").get<double>(), e.at("file").get<std::string>(), e.at("n").get<std::size_t>()});
         if (j.contains("hazard")) meta.hazard = j.at("hazard").get<std::string>();
+        // The tsunami forcing's state (issue 17): inflow geometry and counts, paddle strokes.
+        if (j.contains("forcing")) s.forcing = j.at("forcing").dump();
     } catch (const nlohmann::json::exception& e) {
         throw InputError(cp.string() + ": not a cmdhub sph checkpoint (" + e.what() + ")");
     }
@@ -104,6 +106,8 @@ std::string checkpoint_json(const Simulation& sim, const CheckpointRecord& r, co
         for (const auto& s : *r.snapshots) j["snapshots"].push_back({{"time", s.time}, {"file", s.h5_name}, {"n", s.n}});
     // The hazard recorder's state, so that a continued run continues its outputs.
     if (!r.hazard.empty()) j["hazard"] = r.hazard;
+    // The tsunami forcing's state (issue 17), so that a restart continues the inflows and paddles.
+    if (sim.forcing().active()) j["forcing"] = nlohmann::json::parse(sim.forcing().state());
     // Rows per rank and the tree: a restart on as many ranks continues bit for bit.
     j["decomposition"] = {{"ranks", sim.comm().size()}, {"counts", counts}, {"tree", sim.decomposition().to_numbers()}};
     return j.dump(1) + "\n";

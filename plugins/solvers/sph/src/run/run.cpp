@@ -96,6 +96,8 @@ int run_case(const CaseConfig& cfg, const RunPaths& paths, Report& report, const
         if (cp) o << " (restart at step " << sim.step_count() << ")";
         std::cout << o.str() << std::endl;
         for (const auto& w : sim.warnings()) std::cout << "sph: warning: " << w << std::endl;
+        // What the tsunami forcing does (issue 17): inflow sides, series, paddles, initial waves.
+        for (const auto& l : sim.forcing().describe()) std::cout << "sph: " << l << std::endl;
     }
 
     fig.first_step = sim.step_count();

@@ -83,6 +83,23 @@ void summarise_run(const Simulation& sim, const RunOutput& out, const HazardReco
         if (f.restarted) j["hazard"]["restart"] = f.hazard_restart;
     }
 
+    // The tsunami forcing (issue 17): water in and out through each inflow side, paddles' strokes.
+    if (sim.forcing().active()) {
+        j["forcing"] = sim.forcing().summary();
+        const nlohmann::json inflows = j["forcing"].value("inflow", nlohmann::json::object());
+        for (const auto& [name, z] : inflows.items()) {
+            char b[400];
+            std::snprintf(b, sizeof b,
+                          "sph: inflow %s: %llu particles entered, %llu left; volume in %.6g %s against %.6g "
+                          "from the series' flux",
+                          name.c_str(), static_cast<unsigned long long>(z["entered_particles"].get<std::uint64_t>()),
+                          static_cast<unsigned long long>(z["left_particles"].get<std::uint64_t>()),
+                          z["displaced_volume"].get<double>(), z["volume_unit"].get<std::string>().c_str(),
+                          z["prescribed_volume"].get<double>());
+            report.say(b);
+        }
+    }
+
     std::ostringstream o;
     o << "sph: " << steps << " steps to t = " << sim.time() << " s in " << hms(wall) << " ("
       << static_cast<double>(steps) / std::max(wall, 1e-9) << " steps/s, " << pps << " fluid particle-steps/s";

@@ -55,9 +55,33 @@ Simulation::Simulation(const CaseConfig& cfg, StartState start, Communicator com
     periodic_ = cfg_.is_periodic;
     open_ = cfg_.is_open;
 
+    const double mass = dim == 2 ? cfg_.rho0 * d0_ * d0_ : cfg_.rho0 * d0_ * d0_ * d0_;
+    // The tsunami forcing (issue 17, forcing/): its files read and checked
+    // (errors agreed over the ranks), and a new run's initial waves made on
+    // the model's particles.
+    {
+        ForcingContext fc;
+        fc.dim = dim, fc.d0 = d0_, fc.h = h, fc.mass = mass, fc.rho0 = cfg_.rho0;
+        fc.g = std::sqrt(cfg_.gravity[0] * cfg_.gravity[0] + cfg_.gravity[1] * cfg_.gravity[1] +
+                         cfg_.gravity[2] * cfg_.gravity[2]);
+        fc.eos = eos_, fc.comm = comm_;
+        fc.owns = [this](double x, double y, double z) { return comm_.size() == 1 || tree_.owner(x, y, z) == comm_.rank(); };
+        std::vector<std::int32_t> moved;
+        for (const auto& [g, b] : cfg_.groups)
+            if (b.velocity != std::array<double, 3>{0, 0, 0}) moved.push_back(g);
+        std::string err;
+        try {
+            forcing_.configure(cfg_.forcing, fc, time_, cfg_.end, moved, {cfg_.gravity[0], cfg_.gravity[1], cfg_.gravity[2]});
+            if (!start.from_checkpoint) forcing_.apply_initial_waves(start.particles);
+        } catch (const std::exception& e) {
+            err = e.what();
+        }
+        err = comm_.first_error(err);
+        if (!err.empty()) throw InputError(err);
+    }
+
     const std::size_t n = m.size();
     parts_.resize(n);
-    const double mass = dim == 2 ? cfg_.rho0 * d0_ * d0_ : cfg_.rho0 * d0_ * d0_ * d0_;
     // Checks of single particles: every rank checks its share, all agree on the first error.
     std::string bad;
     const double y_plane = comm_.min(n ? m.y[0] : std::numeric_limits<double>::infinity());
@@ -74,7 +98,7 @@ Simulation::Simulation(const CaseConfig& cfg, StartState start, Communicator com
         parts_.bnx[i] = normal ? static_cast<float>(m.normal_x[i]) : 0.0f;
         parts_.bny[i] = normal ? static_cast<float>(m.normal_y[i]) : 0.0f;
         parts_.bnz[i] = normal ? static_cast<float>(m.normal_z[i]) : 0.0f;
-        if (m.kind[i] != kFluid && m.kind[i] != kBoundary)
+        if (m.kind[i] != kFluid && m.kind[i] != kBoundary && !(start.from_checkpoint && m.kind[i] == kBuffer))
             bad = "model: particle id " + std::to_string(m.id[i]) + " has kind " + std::to_string(int(m.kind[i])) +
                   " (0 fluid, 1 boundary)";
         else if (dim == 2 && m.y[i] != y_plane)
@@ -109,6 +133,9 @@ Simulation::Simulation(const CaseConfig& cfg, StartState start, Communicator com
                                 "or made without normals) and stay dynamic boundary particles; write the model again "
                                 "with the particles writer to give them normals");
     }
+
+    // An inflow's buffer particles sample the water at ghost nodes up to twice the buffer's width beyond them.
+    ghost_node_reach_ = std::max(ghost_node_reach_, forcing_.ghost_node_reach());
 
     // The domain box: given, from the checkpoint, or the model's bounds.
     std::vector<double> bmin(3, std::numeric_limits<double>::infinity()), bmax(3, -bmin[0]);
@@ -187,6 +214,11 @@ Simulation::Simulation(const CaseConfig& cfg, StartState start, Communicator com
             if (tops[g] > -std::numeric_limits<double>::infinity()) top[static_cast<std::int32_t>(g)] = tops[g];
     }
     const bool hydro = !have_fields && cfg_.hydrostatic_start && gnorm > 0;
+    // The water surface above particle i: its fluid body's top, or an initial wave's surface there.
+    auto surface_of = [&](std::size_t i) {
+        const auto s = forcing_.initial_surface(parts_.x[i], parts_.y[i], parts_.group[i]);
+        return s ? *s : top[parts_.group[i]];
+    };
     for (std::size_t i = 0; i < n; ++i) {
         const bool fluid = parts_.kind[i] == kFluid;
         if (have_fields) {
@@ -200,11 +232,13 @@ Simulation::Simulation(const CaseConfig& cfg, StartState start, Communicator com
             if (hydro) {
                 // Hydrostatic start: p = rho0 |g| depth, rho from the inverse Tait
                 // equation (boundary particles: below, once their neighbours are known).
-                if (fluid) rho = eos_.density(cfg_.rho0 * gnorm * std::max(0.0, top[parts_.group[i]] - height(i)));
+                if (fluid) rho = eos_.density(cfg_.rho0 * gnorm * std::max(0.0, surface_of(i) - height(i)));
             }
             parts_.rho[i] = rho;
+            if (fluid) forcing_.initial_velocity(parts_.x[i], parts_.y[i], parts_.group[i], parts_.vx[i], parts_.vy[i],
+                                                 parts_.vz[i]);
         }
-        if (!fluid) {
+        if (!fluid && parts_.kind[i] != kBuffer) {  // an inflow buffer keeps its velocity (restart)
             auto it = cfg_.groups.find(parts_.group[i]);
             if (it != cfg_.groups.end()) {
                 parts_.vx[i] = it->second.velocity[0];
@@ -240,11 +274,22 @@ Simulation::Simulation(const CaseConfig& cfg, StartState start, Communicator com
                 const double dx = parts_.x[i] - parts_.x[j], dy = parts_.y[i] - parts_.y[j],
                              dz = parts_.z[i] - parts_.z[j];
                 const double r2 = dx * dx + dy * dy + dz * dz;
-                if (r2 < best) best = r2, t = top[parts_.group[j]];
+                if (r2 < best) best = r2, t = surface_of(j);
             });
             parts_.rho[i] = eos_.density(cfg_.rho0 * gnorm * std::max(0.0, t - height(i)));
         }
         parts_.clear_ghosts();
+    }
+    // The forcing on the ranks' particles: a new run's inflow buffers, or the checkpoint's state.
+    {
+        std::string err;
+        try {
+            forcing_.start(parts_, start.forcing, lo_, hi_);
+        } catch (const std::exception& e) {
+            err = e.what();
+        }
+        err = comm_.first_error(err);
+        if (!err.empty()) throw InputError(err);
     }
     apply_eos(0, parts_.n_local);
     check_faults();
@@ -341,9 +386,15 @@ void Simulation::build_neighbours() {
 }
 
 void Simulation::assign_wall_densities() {
-    if (wall_.treatment() == WallTreatment::Dynamic) return;
-    wall_.assign(parts_, cells_, hp_.kernel);
-    halo_.update_density(parts_);
+    const bool walls = wall_.treatment() != WallTreatment::Dynamic, buffers = forcing_.has_inflows();
+    if (buffers) {
+        // Inflow buffers first (issue 17): the walls' ghost nodes sample them as water.
+        detail::Timed t(times_.forcing);
+        forcing_.assign_densities(parts_, cells_, hp_.kernel);
+        if (walls) halo_.update_density(parts_);
+    }
+    if (walls) wall_.assign(parts_, cells_, hp_.kernel);
+    if (walls || buffers) halo_.update_density(parts_);
 }
 
 ParticleData Simulation::particles() const {

@@ -16,6 +16,7 @@
 #include "cmdhub/particle_file.hpp"
 
 #include "boundary/wall_boundary.hpp"
+#include "forcing/forcing.hpp"
 #include "neighbours/cell_list.hpp"
 #include "parallel/communicator.hpp"
 #include "parallel/halo_exchange.hpp"
@@ -50,6 +51,8 @@ struct StartState {
     // Checkpoints carry the domain box, and the removal counts so far.
     std::vector<double> domain_min, domain_max;
     std::uint64_t removed_fluid = 0, removed_boundary = 0;
+    // A checkpoint's tsunami forcing state (Forcing::state(), JSON); empty for a new run.
+    std::string forcing;
 };
 
 class Simulation {
@@ -107,6 +110,7 @@ public:
         double integration = 0;     // predictor-corrector updates, EOS, dt, wrap, fault checks
         double communication = 0;   // halo build/exchange/update, migration, global reductions
         std::uint64_t pairs = 0;    // pair evaluations, counted once per particle that receives terms
+        double forcing = 0;         // the tsunami forcing's own bookkeeping (inflow buffers, paddles)
     };
     const StepTimes& step_times() const { return times_; }
 
@@ -121,6 +125,8 @@ public:
     void refresh_neighbours() { build_neighbours(); }
     const CellList& cells() const { return cells_; }
     const WallBoundary& wall_boundary() const { return wall_; }
+    // The tsunami forcing (issue 17): inflow boundaries, wave makers, initial waves.
+    const Forcing& forcing() const { return forcing_; }
     // Things a user should know about the start (printed by the run).
     const std::vector<std::string>& warnings() const { return warnings_; }
     const HydroParams& hydro() const { return hp_; }
@@ -163,6 +169,7 @@ private:
     struct Wall { std::array<double, 3> point, normal; };
     std::vector<Wall> walls_;
     WallBoundary wall_;
+    Forcing forcing_;
     double ghost_node_reach_ = 0;  // largest 2 |n| of a boundary particle (mdbc), over every rank
     std::vector<std::string> warnings_;
     std::uint64_t removed_fluid_ = 0, removed_boundary_ = 0;  // on this rank

@@ -34,6 +34,11 @@ void Simulation::choose_dt() {
 }
 
 void Simulation::step() {
+    // Wave makers: the paddles' velocities for this step (issue 17, forcing/).
+    if (forcing_.active()) {
+        Timed t(times_.forcing);
+        forcing_.before_step(parts_, time_, dt_);
+    }
     const std::size_t n = parts_.n_local;
     std::optional<Timed> timed(std::in_place, times_.integration);
     auto save = [n](std::vector<double>& dst, const std::vector<double>& src) {
@@ -131,6 +136,13 @@ void Simulation::step() {
     parts_.clear_ghosts();
     time_ += dt_;
     ++step_;
+    // Inflow buffers: conversions across the sides, levels, removal, refilling (issue 17, forcing/).
+    if (forcing_.active()) {
+        timed.reset();
+        Timed t(times_.forcing);
+        forcing_.after_step(parts_, time_, dt_);
+        timed.emplace(times_.integration);
+    }
     wrap_and_remove();
     timed.reset();
     {
