@@ -2,6 +2,9 @@
 # ctests that run them through `mpirun -np 1 cmdsolve`.
 add_executable(sph-validation-model sph_validation_model.cpp)
 target_link_libraries(sph-validation-model PRIVATE cmd_sph_validation)
+# The tsunami cases (issue 17), run in-process: figures for the README.
+add_executable(sph-tsunami-validation sph_tsunami_validation.cpp)
+target_link_libraries(sph-tsunami-validation PRIVATE cmd_sph_tsunami_cases)
 
 if(CMDHUB_BUILD_TESTS)
   set(_env "CMDHUB_PLUGIN_PATH=${CMDHUB_PLUGIN_BUILD_DIR}"

@@ -39,6 +39,12 @@ target_compile_options(cmd_sph_validation PRIVATE -Wall -Wextra)
 # Published reference data the validation cases compare with (validation/data/README.md).
 target_compile_definitions(cmd_sph_validation PRIVATE CMDHUB_SPH_VALIDATION_DATA="${CMAKE_CURRENT_SOURCE_DIR}/validation/data")
 
+# The tsunami validation cases run in-process (issue 17): the ctests and the
+# tool that regenerates the README's figures run the same cases.
+add_library(cmd_sph_tsunami_cases STATIC validation/tsunami_cases.cpp)
+target_link_libraries(cmd_sph_tsunami_cases PUBLIC cmd_sph_engine cmd_sph_validation)
+target_compile_options(cmd_sph_tsunami_cases PRIVATE -Wall -Wextra)
+
 if(CMDHUB_BUILD_TESTS)
   add_subdirectory(test)
 endif()

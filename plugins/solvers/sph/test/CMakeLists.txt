@@ -27,5 +27,7 @@ cmd_add_test(NAME sph_wall_pressure_long_test SOURCES test_wall_pressure.cpp LIB
 target_compile_definitions(sph_wall_pressure_long_test PRIVATE SPH_LONG=1)
 # Tsunami forcing (issue 17): inflow boundaries, wave makers, initial waves.
 cmd_add_test(NAME sph_forcing_test SOURCES test_forcing.cpp LIBRARIES cmd_sph_engine cmd_sph_validation TIMEOUT 900)
+cmd_add_test(NAME sph_forcing_parallel_test SOURCES test_forcing_parallel.cpp LIBRARIES cmd_sph_engine cmd_sph_validation
+             MPI_RANKS 1 2 MPI_MAIN TIMEOUT 900)
 add_executable(sph_explore_forcing explore_forcing.cpp)
 target_link_libraries(sph_explore_forcing PRIVATE cmd_sph_engine cmd_sph_validation GTest::gtest)
