@@ -5,6 +5,9 @@
 //   sph-tsunami-validation reflection OUT_DIR [--per-depth 10] [--H 0.2] [--wall]
 //   sph-tsunami-validation beach OUT_DIR --H H/d [--d 0.15] [--per-depth 20] [--source initial|paddle|inflow]
 //                          [--end-T 40]
+//   sph-tsunami-validation series FILE.csv --H H --d d [--duration 40] [--theta0 3.8] [--step 0.05] [--no-u]
+//       a solitary wave's series at a side (tools/demo-data's wave): t,eta[,u], the crest passing at
+//       t0 = theta0 / (k c), u = c eta / (d + eta)
 // OUT_DIR/NAME.json holds the figures (NAME: the case and its settings),
 // OUT_DIR/NAME_gauges.csv the gauge records, OUT_DIR/NAME_shoreline.csv and
 // NAME_profiles.csv the beach's shoreline and surface profiles.
@@ -22,6 +25,7 @@
 #include "cmdhub/error.hpp"
 #include "cmdhub/options.hpp"
 #include "cmdhub/text.hpp"
+#include "forcing/solitary_wave.hpp"
 #include "tsunami_cases.hpp"
 
 namespace fs = std::filesystem;
@@ -66,6 +70,25 @@ int run(int argc, char** argv) {
     const std::string which = a[0];
     const fs::path out = a[1];
     a.erase(a.begin(), a.begin() + 2);
+    if (which == "series") {
+        const double H = cmd::parse_real(arg(a, "--H", "0"), "--H"), d = cmd::parse_real(arg(a, "--d", "0"), "--d");
+        if (!(H > 0) || !(d > 0)) throw cmd::OptionError("series: --H and --d (m) are required and > 0");
+        const double duration = cmd::parse_real(arg(a, "--duration", "40"), "--duration");
+        const double theta0 = cmd::parse_real(arg(a, "--theta0", "3.8"), "--theta0");
+        const double step = cmd::parse_real(arg(a, "--step", "0.05"), "--step");
+        const bool no_u = flag(a, "--no-u");
+        if (!a.empty()) throw cmd::OptionError("unknown argument '" + a.front() + "'");
+        std::ofstream o(out);
+        o << "# A solitary wave of height " << H << " m in still water " << d << " m deep (eta = H sech^2(k (x - c t)), "
+          << "k = sqrt(3 H / (4 d^3)), c = sqrt(g (d + H))), as it passes a point: its crest at t = "
+          << theta0 / (SolitaryWave{H, d, 9.81}.k() * SolitaryWave{H, d, 9.81}.celerity()) << " s.\n"
+          << "# Written by: sph-tsunami-validation series " << out.filename().string() << " --H " << H << " --d " << d
+          << " --duration " << duration << " --theta0 " << theta0 << " --step " << step << (no_u ? " --no-u" : "")
+          << "\n";
+        o << solitary_series(H, d, duration, theta0, step, !no_u);
+        if (!o) throw cmd::Error(out.string() + ": cannot write");
+        return 0;
+    }
     fs::create_directories(out);
     nlohmann::json j;
     if (which == "channel") {

@@ -264,6 +264,8 @@ TsunamiCase beach_case(double Hd, double d, int per_depth, WaveSource source, do
         break;
     }
     }
+    // Spray thrown above the model leaves it (removed and counted).
+    c.keys.push_back({"domain.open", "z+"});
     c.end = c.time_origin + end_over_T * T;
     c.sample_every = 0.2 * T;
     return c;
