@@ -158,30 +158,15 @@ int run(int argc, char** argv) {
         // Against the laboratory: run-up, and each profile's RMS error at the lab's points.
         nlohmann::json prof = nlohmann::json::object();
         for (const auto& [tT, simp] : r.profiles) {
-            std::vector<ProfilePoint> lab;
-            try {
-                lab = synolakis_lab_profile(Hd, static_cast<int>(std::lround(tT)));
-            } catch (const std::exception&) {
-                continue;
-            }
-            double se = 0;
             int m = 0;
-            for (const auto& q : lab) {
-                // The simulated profile at the lab point (linear between its samples).
-                auto it = std::lower_bound(simp.begin(), simp.end(), q.x,
-                                           [](const ProfilePoint& p, double x) { return p.x < x; });
-                if (it == simp.begin() || it == simp.end()) continue;
-                const auto& p1 = *it;
-                const auto& p0 = *(it - 1);
-                const double e = p0.eta + (p1.eta - p0.eta) * (q.x - p0.x) / (p1.x - p0.x);
-                se += (e - q.eta) * (e - q.eta);
-                ++m;
-            }
-            prof[cmd::to_text(tT)] = {{"rms_eta_over_d", m ? std::sqrt(se / m) : std::nan("")}, {"points", m}};
+            const double rms = lab_profile_rms(Hd, static_cast<int>(std::lround(tT)), simp, &m);
+            if (m) prof[cmd::to_text(tT)] = {{"rms_eta_over_d", rms}, {"points", m}};
         }
+        const RunupPoint lab = nearest_lab_runup(Hd);
         j = {{"case", name}, {"H_over_d", Hd}, {"d", d}, {"per_depth", n}, {"source", src},
              {"max_runup_over_d", r.max_runup / d}, {"max_runup_t_over_T", (r.max_runup_time - c.time_origin) / c.T()},
-             {"runup_law_over_d", synolakis_runup_law(Hd, 19.85)}, {"profiles", prof}, {"forcing", r.forcing},
+             {"runup_law_over_d", synolakis_runup_law(Hd, 19.85)},
+             {"lab_runup", {{"H_over_d", lab.H}, {"R_over_d", lab.R}, {"depth_cm", lab.depth_cm}}}, {"profiles", prof}, {"forcing", r.forcing},
              {"wall_seconds", r.wall_seconds}, {"steps", r.steps}};
         std::printf("%s: maximum run-up R/d = %.4f at t/T = %.1f", name.c_str(), r.max_runup / d,
                     (r.max_runup_time - c.time_origin) / c.T());

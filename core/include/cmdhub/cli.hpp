@@ -10,6 +10,7 @@
 #include <functional>
 #include <iosfwd>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <boost/program_options/options_description.hpp>
@@ -46,9 +47,12 @@ void add_tool_options(boost::program_options::options_description& desc, ToolOpt
 
 // Parses `args` (what split_plugin_options left) against `desc` and stores
 // the values in their targets; a bad command line is an OptionError "...
-// (see <tool> --help)".
-void parse_tool_command_line(const std::vector<std::string>& args,
-                             const boost::program_options::options_description& desc, const std::string& tool);
+// (see <tool> --help)". Returns the options as given, in order (option
+// name, its first value), for a tool whose options' order means something
+// (cmdconvert's --from ... --input groups).
+std::vector<std::pair<std::string, std::string>> parse_tool_command_line(
+    const std::vector<std::string>& args, const boost::program_options::options_description& desc,
+    const std::string& tool);
 
 // A tool's main(): runs `body` and turns an exception into the one
 // "<tool>: error: ..." line on stderr (printed when `print`: under MPI on one

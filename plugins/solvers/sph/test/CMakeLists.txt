@@ -31,3 +31,6 @@ cmd_add_test(NAME sph_forcing_parallel_test SOURCES test_forcing_parallel.cpp LI
              MPI_RANKS 1 2 MPI_MAIN TIMEOUT 900)
 add_executable(sph_explore_forcing explore_forcing.cpp)
 target_link_libraries(sph_explore_forcing PRIVATE cmd_sph_engine cmd_sph_validation GTest::gtest)
+# The tsunami validations (issue 17 item 6) against the solitary wave and Synolakis' laboratory data.
+cmd_add_test(NAME sph_tsunami_validation_long_test SOURCES test_tsunami_validation.cpp
+             LIBRARIES cmd_sph_tsunami_cases GTest::gtest LABELS long TIMEOUT 7200)

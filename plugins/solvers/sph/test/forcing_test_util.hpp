@@ -53,7 +53,10 @@ inline KV flume_keys(const cmd::sph::FlumeSpec& s, double end) {
     return {{"sph.dimensions", "2"},
             {"fluid.c0", std::to_string(10 * c)},
             {"time.end", std::to_string(end)},
-            {"time.progress_every", "1e9"}};
+            {"time.progress-every", "1e9"},
+            // Explicit: the figures were measured with these, whatever the defaults become.
+            {"sph.boundary", "dynamic"},
+            {"sph.density-diffusion", "0"}};
 }
 
 inline cmd::sph::StartState flume_start(const cmd::sph::FlumeSpec& s) {

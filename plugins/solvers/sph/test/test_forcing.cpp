@@ -411,8 +411,8 @@ TEST(SphForcingInflow, RestartContinuesBitForBit) {
     cmd::write_particle_file(model, cmd::sph::flume_model(s), a);
     const auto series = sphtest::write_solitary_series(dir / "sol.csv", 0.3, 1.0, 2.0, false, 0.6);
     KV kv = sphtest::flume_keys(s, 0.4);
-    kv = with(kv, {{"inflow.sea.side", "x+"}, {"inflow.sea.series", series.string()}, {"sph.reorder_every", "7"},
-                   {"time.output_every", "0.2"}});
+    kv = with(kv, {{"inflow.sea.side", "x+"}, {"inflow.sea.series", series.string()}, {"sph.reorder-every", "7"},
+                   {"time.output-every", "0.2"}});
     auto run = [&](const KV& more, const fs::path& out) {
         cmd::Report r;
         r.quiet = true;
@@ -420,7 +420,7 @@ TEST(SphForcingInflow, RestartContinuesBitForBit) {
         return r;
     };
     const auto full = run({}, dir / "full");
-    run({{"time.end", "0.2"}, {"time.checkpoint_every", "0.2"}}, dir / "part");
+    run({{"time.end", "0.2"}, {"time.checkpoint-every", "0.2"}}, dir / "part");
     const auto cont = run({{"restart.from", (dir / "part" / "checkpoint.json").string()}}, dir / "part");
     const auto A = cmd::read_particle_file(full.json.at("sph").at("last_snapshot").get<std::string>());
     const auto B = cmd::read_particle_file(cont.json.at("sph").at("last_snapshot").get<std::string>());

@@ -119,7 +119,7 @@ Case flume_case(const std::string& dir, bool absorb) {
 void run_both(const Case& c, const std::vector<double>& tree, int steps, const char* what) {
     const int P = world_size(), r = world_rank();
     KV keys = c.keys;
-    if (!tree.empty()) keys.push_back({"parallel.rebalance_ratio", "0.001"});
+    if (!tree.empty()) keys.push_back({"parallel.rebalance-ratio", "0.001"});
     const auto cfg = sphtest::make_config(keys);
     cmd::sph::Simulation ref(cfg, sphtest::flume_start(c.spec));
     auto st = share(c.spec, r, P);

@@ -17,7 +17,10 @@
 #include "cmdhub/options.hpp"
 #include "hazard/hazard_maps.hpp"
 #include "hazard/hazard_recorder.hpp"
+#include <nlohmann/json.hpp>
+
 #include "hazard/probes.hpp"
+#include "scheme/cubic_spline_kernel.hpp"
 #include "sph_test_util.hpp"
 
 namespace fs = std::filesystem;
@@ -51,71 +54,40 @@ struct RitterResult {
     double d0_over_H = 0;
 };
 
-RitterResult ritter_dam_break(int per_H, int L_H, int down_H) {
-    // Exploring: SPH_RITTER="per_H L_H down_H" replaces the arguments.
-    if (const char* e = std::getenv("SPH_RITTER")) std::sscanf(e, "%d %d %d", &per_H, &L_H, &down_H);
-    const double H = 0.2, d0 = H / per_H, c = std::sqrt(g * H);
-    const int nres = L_H * per_H, ndown = down_H * per_H;
-    cmd::sph::TankSpec s;
-    s.d0 = d0;
-    s.nx = nres + ndown;
-    s.fx = nres;
-    s.fz = per_H;
-    s.nz_wall = per_H + 4;
-    s.ny = 0;
-    const double xg = nres * d0, T = nres * d0 / c;
-    const fs::path dir = scratch("ritter_" + std::to_string(per_H));
-    const fs::path grid = sphtest::write_tank_grid(dir, d0, s.nx, 0);
-    const double a = 0.2 * H;  // arrival: deeper than a
-    auto cfg = sphtest::make_config({{"sph.dimensions", "2"},
-                                     {"fluid.nu", "1e-6"},
-                                     {"fluid.max_speed", std::to_string(2 * c)},
-                                     {"time.end", std::to_string(T)},
-                                     {"hazard.grid", grid.string()},
-                                     {"hazard.arrival_depth", std::to_string(a)}});
-    cmd::sph::StartState st;
-    st.particles = cmd::sph::tank_model(s);
-    st.d0 = d0;
-    cmd::sph::Simulation sim(cfg, std::move(st));
-    cmd::sph::HazardRecorder rec(cfg, cmd::sph::Communicator{});
-    rec.sample(sim);
-    // The first water (arrival depth 0), on the same cells.
-    const cmd::GridLayer elevation = cmd::read_cmd_file(grid).grids.at("elevation");
-    cmd::sph::HazardMaps front(
-        cmd::sph::hazard_ground(elevation, nullptr, d0, sim.state(), cmd::sph::Communicator{}, "test"), d0, 0.0);
-    front.sample(sim.state(), sim.time(), cmd::sph::Communicator{});
-    while (sim.time() < cfg.end - 0.5 * sim.dt()) {
-        sim.step();
-        rec.sample(sim);
-        front.sample(sim.state(), sim.time(), cmd::sph::Communicator{});
+// What a depth estimator recorded per cell over the run: the largest depth,
+// the first time deeper than 0.2 H, the first time deeper than 0 (NaN: never).
+struct DepthRecord {
+    std::vector<double> max_depth, arrival, first;
+    void init(std::size_t n) {
+        max_depth.assign(n, 0.0), arrival.assign(n, NAN), first.assign(n, NAN);
     }
-    rec.sample(sim, true);
-    const auto* m = rec.maps();
-    const cmd::GridLayer depth = m->max_depth(), arr = m->arrival_time(), first = front.arrival_time();
-    EXPECT_EQ(depth.spec.nx, static_cast<std::size_t>(s.nx));
+};
+
+// One estimator's record against Ritter.
+RitterResult against_ritter(const DepthRecord& rec, const cmd::GridSpec& G, const char* method, int per_H, int L_H,
+                            double H, double xg, double tend, double a) {
+    const double c = std::sqrt(g * H), d0 = H / per_H;
     RitterResult r;
     r.d0_over_H = d0 / H;
-    const double tend = sim.time();
     // Ritter applies up to where his depth is a few particles: 0.15 H.
     const double xi_max = (2 * c - 3 * std::sqrt(g * 0.15 * H)) * tend;
     // Arrivals are compared where Ritter's comes by T / 1.35: a cell whose water
-    // is up to 35 % late (the looser bar) still arrives within the run, so a
-    // cell that never arrives is a real failure, not the run having ended.
+    // is up to 35 % late still arrives within the run, so a cell that never
+    // arrives is a real failure, not the run having ended.
     const double xi_arr = (2 * c - 3 * std::sqrt(g * a)) * tend / 1.35;
     int n2 = 0, na = 0;
     double fx = 0, fxx = 0, ft = 0, fxt = 0;
     int nf = 0;
-    for (std::size_t i = 0; i < depth.spec.nx; ++i) {
-        const double xi = depth.spec.xc(i) - xg;
-        const double d = depth.at(i, 0);
+    for (std::size_t i = 0; i < G.nx; ++i) {
+        const double xi = G.xc(i) - xg;
+        const double d = rec.max_depth[i];
         const double hr = xi <= 0 ? H : (xi < 2 * c * tend ? std::pow(2 * c - xi / tend, 2) / (9 * g) : 0.0);
         const double ta = xi > 0 ? xi / (2 * c - 3 * std::sqrt(g * a)) : 0.0;
-        const double t = arr.is_nodata(arr.at(i, 0)) ? NAN : arr.at(i, 0);
-        const double t0 = first.is_nodata(first.at(i, 0)) ? NAN : first.at(i, 0);
-        if (i % (per_H / 4) == 0)
-            std::printf("xi/H %6.2f: max depth %.4f m, Ritter %.4f m (%+.1f %% of H); arrival of %.2f H %.4f s, Ritter "
-                        "%.4f s; first water %.4f s, Ritter %.4f s\n",
-                        xi / H, d, hr, 100 * (d - hr) / H, a / H, t, ta, t0, xi > 0 ? xi / (2 * c) : 0.0);
+        const double t = rec.arrival[i], t0 = rec.first[i];
+        if (i % (per_H / 4) == 0 && std::getenv("SPH_RITTER_CELLS"))
+            std::printf("%s xi/H %6.2f: max depth %.4f m, Ritter %.4f m (%+.1f %% of H); arrival of %.2f H %.4f s, "
+                        "Ritter %.4f s; first water %.4f s, Ritter %.4f s\n",
+                        method, xi / H, d, hr, 100 * (d - hr) / H, a / H, t, ta, t0, xi > 0 ? xi / (2 * c) : 0.0);
         if (xi < -0.5 * H && xi > -(L_H - 0.5) * H) r.behind_err = std::max(r.behind_err, std::abs(d - H) / H);
         if (xi >= 0.5 * H && xi <= xi_max) {
             r.depth_err = std::max(r.depth_err, std::abs(d - hr) / H);
@@ -137,11 +109,95 @@ RitterResult ritter_dam_break(int per_H, int L_H, int down_H) {
     r.arrival_mean /= na;
     // Least-squares slope of xi against the first-water time.
     r.front_speed = (nf * fxt - fx * ft) / (nf * fxx - fx * fx) / c;
-    std::printf("per H %d, L = %d H, T = %.3f s: max depth vs Ritter, 0.5 H <= xi <= %.2f H: worst %.2f %% of H "
-                "(%.2f d0), mean %+.2f %%; behind the gate %.2f %%; arrival of depth > %.2f H, H <= xi <= %.2f H: "
-                "worst %.1f %%, mean %+.1f %%; first water runs at %.3f c (Ritter 2 c)\n",
-                per_H, L_H, tend, xi_max / H, 100 * r.depth_err, r.depth_err * per_H, 100 * r.depth_mean,
-                100 * r.behind_err, a / H, xi_arr / H, 100 * r.arrival_err, 100 * r.arrival_mean, r.front_speed);
+    std::printf("%-16s per H %d, L = %d H, T = %.3f s: max depth vs Ritter, 0.5 H <= xi <= %.2f H: worst %.2f %% of H "
+                "(%.2f d0), mean %+.2f %% (%+.2f d0); behind the gate %.2f %%; arrival of depth > %.2f H, "
+                "H <= xi <= %.2f H: worst %.1f %%, mean %+.1f %%; first water runs at %.3f c (Ritter 2 c)\n",
+                method, per_H, L_H, tend, xi_max / H, 100 * r.depth_err, r.depth_err * per_H, 100 * r.depth_mean,
+                r.depth_mean * per_H, 100 * r.behind_err, a / H, xi_arr / H, 100 * r.arrival_err,
+                100 * r.arrival_mean, r.front_speed);
+    return r;
+}
+
+// The three depth estimators of one run (hazard_maps.hpp, DepthMethod): the
+// recorder's maps (the kernel surface, the solver's method), the fluid's
+// column volume and the highest particle's top (the method before).
+struct RitterRun {
+    RitterResult kernel, column, highest;
+};
+
+DepthRecord record_of(const cmd::sph::HazardMaps& m, const cmd::sph::HazardMaps& first) {
+    const cmd::GridLayer depth = m.max_depth(), arr = m.arrival_time(), f = first.arrival_time();
+    DepthRecord r;
+    r.init(depth.spec.nx);
+    for (std::size_t i = 0; i < depth.spec.nx; ++i) {
+        r.max_depth[i] = depth.at(i, 0);
+        r.arrival[i] = arr.is_nodata(arr.at(i, 0)) ? NAN : arr.at(i, 0);
+        r.first[i] = f.is_nodata(f.at(i, 0)) ? NAN : f.at(i, 0);
+    }
+    return r;
+}
+
+RitterRun ritter_dam_break(int per_H, int L_H, int down_H) {
+    // Exploring: SPH_RITTER="per_H L_H down_H" replaces the arguments.
+    if (const char* e = std::getenv("SPH_RITTER")) std::sscanf(e, "%d %d %d", &per_H, &L_H, &down_H);
+    const double H = 0.2, d0 = H / per_H, c = std::sqrt(g * H);
+    const int nres = L_H * per_H, ndown = down_H * per_H;
+    cmd::sph::TankSpec s;
+    s.d0 = d0;
+    s.nx = nres + ndown;
+    s.fx = nres;
+    s.fz = per_H;
+    s.nz_wall = per_H + 4;
+    s.ny = 0;
+    const double xg = nres * d0, T = nres * d0 / c;
+    const fs::path dir = scratch("ritter_" + std::to_string(per_H));
+    const fs::path grid = sphtest::write_tank_grid(dir, d0, s.nx, 0);
+    const double a = 0.2 * H;  // arrival: deeper than a
+    auto cfg = sphtest::make_config({{"sph.dimensions", "2"},
+                                     {"fluid.nu", "1e-6"},
+                                     {"fluid.max-speed", std::to_string(2 * c)},
+                                     {"time.end", std::to_string(T)},
+                                     {"hazard.grid", grid.string()},
+                                     {"hazard.arrival-depth", std::to_string(a)}});
+    cmd::sph::StartState st;
+    st.particles = cmd::sph::tank_model(s);
+    st.d0 = d0;
+    cmd::sph::Simulation sim(cfg, std::move(st));
+    cmd::sph::HazardRecorder rec(cfg, cmd::sph::Communicator{});
+    const cmd::sph::Communicator serial;
+    // The other estimators, and each one's first water (depth > 0), on the same cells.
+    const cmd::GridLayer elevation = cmd::read_cmd_file(grid).grids.at("elevation");
+    const auto ground = cmd::sph::hazard_ground(elevation, nullptr, 0.0, sim.state(), serial, "test");
+    cmd::sph::MapSettings ms;
+    ms.d0 = d0, ms.h = sim.h(), ms.dimensions = 2;
+    cmd::sph::HazardMaps kernel_first(ground, ms);
+    ms.method = cmd::sph::DepthMethod::ColumnVolume;
+    cmd::sph::HazardMaps column_first(ground, ms);
+    ms.arrival_depth = a;
+    cmd::sph::HazardMaps column(ground, ms);
+    ms.method = cmd::sph::DepthMethod::HighestParticle;
+    cmd::sph::HazardMaps highest(ground, ms);
+    ms.arrival_depth = 0;
+    cmd::sph::HazardMaps highest_first(ground, ms);
+    auto sample = [&]() {
+        rec.sample(sim);
+        for (auto* m : {&kernel_first, &column_first, &column, &highest, &highest_first})
+            m->sample(sim.state(), sim.time(), serial);
+    };
+    sample();
+    while (sim.time() < cfg.end - 0.5 * sim.dt()) {
+        sim.step();
+        sample();
+    }
+    rec.sample(sim, true);
+    const auto* m = rec.maps();
+    EXPECT_EQ(m->spec().nx, static_cast<std::size_t>(s.nx));
+    const cmd::GridSpec& G = ground.spec;
+    const double tend = sim.time();
+    RitterRun r;
+    r.kernel = against_ritter(record_of(*m, kernel_first), G, "kernel surface", per_H, L_H, H, xg, tend, a);
+    r.column = against_ritter(record_of(column, column_first), G, "column volume", per_H, L_H, H, xg, tend, a);
+    r.highest = against_ritter(record_of(highest, highest_first), G, "highest particle", per_H, L_H, H, xg, tend, a);
     return r;
 }
 
@@ -192,9 +248,9 @@ TankRun tank_at_rest(double t_end) {
     }
     auto cfg = sphtest::make_config({{"sph.dimensions", "2"},
                                      {"fluid.nu", "1e-6"},
-                                     {"fluid.max_speed", std::to_string(std::sqrt(2 * g * H))},
+                                     {"fluid.max-speed", std::to_string(std::sqrt(2 * g * H))},
                                      {"time.end", std::to_string(t_end)},
-                                     {"time.output_every", "0.1"},
+                                     {"time.output-every", "0.1"},
                                      {"hazard.grid", grid.string()},
                                      {"hazard.every", "0.01"},
                                      {"hazard.forces", "true"},
@@ -260,7 +316,7 @@ TankRun tank_at_rest(double t_end) {
 // arrival mean within -30 .. +10 %, worst 35 %; the front slower than
 // Ritter's tip (a blunt front slowed by the bed's particles) but above 1.4 c.
 TEST(SphHazard, DamBreakMaxDepthAndArrivalAgainstRitter) {
-    const auto r = ritter_dam_break(20, 3, 6);
+    const auto r = ritter_dam_break(20, 3, 6).kernel;
     EXPECT_LT(std::abs(r.depth_mean), 1.0 * r.d0_over_H);
     EXPECT_LT(r.depth_err, 2.0 * r.d0_over_H);
     EXPECT_LT(r.behind_err, 0.01);
@@ -337,7 +393,7 @@ TEST(SphHazard, TankAtRestWallForceIsHydrostaticAndGaugesReadStillWaterDepth) {
 // (4.6 min on the shared machine). Bars: depth mean < 0.5 d0, worst < 1.5 d0;
 // arrival mean within 5 %, worst 20 %.
 TEST(SphHazardLong, DamBreakAgainstRitterFine) {
-    const auto r = ritter_dam_break(40, 4, 9);
+    const auto r = ritter_dam_break(40, 4, 9).kernel;
     EXPECT_LT(std::abs(r.depth_mean), 0.5 * r.d0_over_H);
     EXPECT_LT(r.depth_err, 1.5 * r.d0_over_H);
     EXPECT_LT(r.behind_err, 0.01);
@@ -349,6 +405,155 @@ TEST(SphHazardLong, DamBreakAgainstRitterFine) {
 #endif
 
 #ifndef SPH_LONG
+// Pressure sensors (issue 16 item 7): a tank at rest (2D, 1 m of water,
+// d0 = 0.05 m), sensors in the water and on the right wall's face, sampled
+// every step (sensors.every not given), to t = 0.5 s, with the wall treatment
+// sph.boundary = DYNAMIC or mdbc. Over t = 0.25 .. 0.5 s the mean fluid
+// pressure at each sensor against rho g depth; the wall particles' pressure
+// at the wall sensor beside it. Bar: 3 % of rho g depth (the tank wall force's
+// bar, the issue's); under mdbc the wall particles carry the fluid's
+// pressure, so theirs is held to the same bar there.
+struct SensorRun {
+    std::vector<double> fluid_err, wall_err;  // mean relative error per sensor over the second half
+    std::size_t lines = 0, steps = 0;
+};
+SensorRun sensors_in_tank(const std::string& boundary) {
+    const double d0 = 0.05, H = 1.0, rho0 = 1000;
+    cmd::sph::TankSpec s;
+    s.d0 = d0;
+    s.nx = s.fx = s.fz = 20;
+    s.nz_wall = 22;
+    s.ny = 0;
+    const fs::path dir = scratch("sensors_" + boundary);
+    std::ofstream(dir / "sensors.csv") << "name,x,y,z\nmiddle,0.5,0,0.5\nwall low,1.0,0,0.25\nwall high,1.0,0,0.75\n";
+    auto cfg = sphtest::make_config({{"sph.dimensions", "2"},
+                                     {"fluid.nu", "1e-6"},
+                                     {"fluid.max-speed", std::to_string(std::sqrt(2 * g * H))},
+                                     {"sph.boundary", boundary},
+                                     {"time.end", "0.5"},
+                                     {"sensors.file", (dir / "sensors.csv").string()}});
+    cmd::sph::StartState st;
+    st.particles = cmd::sph::tank_model(s);
+    st.d0 = d0;
+    cmd::sph::Simulation sim(cfg, std::move(st));
+    cmd::sph::HazardRecorder rec(cfg, cmd::sph::Communicator{});
+    rec.sample(sim);
+    rec.open_series(dir);
+    SensorRun r;
+    while (sim.time() < cfg.end - 0.5 * sim.dt()) {
+        sim.step();
+        rec.sample(sim);
+        ++r.steps;
+    }
+    rec.sample(sim, true);
+    rec.finish(dir);
+    const auto& pts = rec.sensors();
+    r.fluid_err.assign(pts.size(), 0.0), r.wall_err.assign(pts.size(), 0.0);
+    std::vector<int> n(pts.size(), 0);
+    for (std::size_t k = 0; k < rec.sensor_times().size(); ++k) {
+        if (rec.sensor_times()[k] < 0.25) continue;
+        for (std::size_t q = 0; q < pts.size(); ++q) {
+            const double exact = rho0 * g * (H - pts[q].z);
+            r.fluid_err[q] += (rec.sensor_samples()[k][q].fluid - exact) / exact;
+            r.wall_err[q] += (rec.sensor_samples()[k][q].wall - exact) / exact;
+            ++n[q];
+        }
+    }
+    for (std::size_t q = 0; q < pts.size(); ++q) {
+        r.fluid_err[q] /= n[q], r.wall_err[q] /= n[q];
+        std::printf("sph.boundary = %s, sensor '%s' (x %.2f, z %.2f): fluid %+.2f %%, wall particles %+.2f %% of rho g "
+                    "depth, t = 0.25 .. 0.5 s\n",
+                    boundary.c_str(), pts[q].name.c_str(), pts[q].x, pts[q].z, 100 * r.fluid_err[q], 100 * r.wall_err[q]);
+    }
+    std::ifstream f(dir / "pressure_sensors.csv");
+    std::string line;
+    std::getline(f, line);
+    EXPECT_EQ(line, "t,sensor,name,x,y,z,p_fluid,p_wall,wet");
+    while (std::getline(f, line)) ++r.lines;
+    return r;
+}
+
+TEST(SphHazard, PressureSensorsReadHydrostaticPressureEveryStep) {
+    for (const std::string b : {"dynamic", "mdbc"}) {
+        const SensorRun r = sensors_in_tank(b);
+        EXPECT_EQ(r.lines, 3 * (r.steps + 1)) << "every step and the start, three sensors";
+        for (std::size_t q = 0; q < r.fluid_err.size(); ++q) EXPECT_LT(std::abs(r.fluid_err[q]), 0.03) << b << " " << q;
+        if (b == "mdbc")
+            for (std::size_t q = 1; q < r.wall_err.size(); ++q) EXPECT_LT(std::abs(r.wall_err[q]), 0.03) << b << " " << q;
+    }
+}
+
+// Maximum run-up and the inundation limit (issue 17 item 5): still water on
+// a slope. 2D, d0 = 0.05 m: a flat floor for x < 0.5 m, then a slope rising
+// one d0 per column of d0 (45 degrees, a staircase of columns as the
+// particles writer makes it), still water up to S = 0.5 m, hydrostatic, for
+// 0.2 s. Where the water stands still, the run-up is where the still-water
+// level meets the ground: the highest wet column's ground is the last step
+// below S (0.45 m; a column is wet when deeper than d0/2), and the
+// inundation limit is that column's landward edge, x = 0.95 m.
+TEST(SphHazard, RunupOfStillWaterOnASlopeIsTheWaterLevel) {
+    const double d0 = 0.05, S = 0.5;
+    const int ncol = 40, layers = 3;
+    auto ground = [&](int i) { return i < 10 ? 0.0 : (i - 9) * d0; };  // column i's solid surface
+    cmd::ParticleData p;
+    std::uint64_t id = 1;
+    for (int i = -layers; i < ncol + layers; ++i) {
+        const double x = (i + 0.5) * d0;
+        const bool wall = i < 0 || i >= ncol;
+        const double top = wall ? 1.5 : ground(i);
+        const int nb = wall ? static_cast<int>(std::lround(1.5 / d0)) + layers : layers + (i >= 10 ? i - 9 : 0);
+        for (int k = 0; k < nb; ++k) p.push(x, 0, top - (k + 0.5) * d0, cmd::kBoundary, id++, 0);
+        if (wall) continue;
+        for (double z = ground(i) + 0.5 * d0; z < S; z += d0) p.push(x, 0, z, cmd::kFluid, id++, 1);
+    }
+    const fs::path dir = scratch("runup");
+    cmd::Dataset d;
+    d.meta.crs_epsg = 6676;
+    cmd::GridSpec gs;
+    gs.x0 = 0, gs.y0 = -0.5 * d0, gs.dx = gs.dy = d0, gs.nx = ncol, gs.ny = 1;
+    d.grids["elevation"] = cmd::GridLayer("elevation", gs, 0.0f);
+    for (int i = 0; i < ncol; ++i) d.grids["elevation"].values[static_cast<std::size_t>(i)] = static_cast<float>(ground(i));
+    cmd::write_cmd_file(d, dir / "slope.cmd.h5");
+    auto cfg = sphtest::make_config({{"sph.dimensions", "2"},
+                                     {"fluid.nu", "1e-6"},
+                                     {"fluid.max-speed", std::to_string(std::sqrt(2 * g * S))},
+                                     {"time.end", "0.2"},
+                                     {"hazard.every", "0.01"},
+                                     {"hazard.grid", (dir / "slope.cmd.h5").string()}});
+    cmd::sph::StartState st;
+    st.particles = std::move(p);
+    st.d0 = d0;
+    cmd::sph::Simulation sim(cfg, std::move(st));
+    cmd::sph::HazardRecorder rec(cfg, cmd::sph::Communicator{});
+    rec.sample(sim);
+    while (sim.time() < cfg.end - 0.5 * sim.dt()) {
+        sim.step();
+        rec.sample(sim);
+    }
+    rec.sample(sim, true);
+    rec.finish(dir);
+    const auto& up = rec.maps()->max_runup();
+    ASSERT_TRUE(up.found);
+    std::printf("still water at %.3f m on the slope: maximum run-up %.4f m at x = %.3f m (t = %.3f s)\n", S, up.height,
+                up.x, up.time);
+    EXPECT_NEAR(up.height, 0.45, 1e-6) << "the last step below the water level (a float grid)";
+    EXPECT_NEAR(up.x, 0.925, 1e-9);
+    // The inundation limit: the wet cells' edge facing dry ones of the model, at x = 0.95 m.
+    const cmd::ShapeLayer L = rec.maps()->inundation_limit();
+    ASSERT_EQ(L.features.size(), 1u);
+    for (const auto& q : L.features[0].parts[0]) EXPECT_NEAR(q.x, 0.95, 1e-9);
+    const cmd::Dataset h = cmd::read_cmd_file(dir / "hazard.cmd.h5");
+    ASSERT_TRUE(h.shapes.count("inundation_limit"));
+    ASSERT_TRUE(h.shapes.count("max_runup"));
+    EXPECT_NEAR(*h.shapes.at("max_runup").features.at(0).get_real("runup_height"), 0.45, 1e-6);
+    std::ifstream gj(dir / "inundation_limit.geojson");
+    nlohmann::json j;
+    gj >> j;
+    EXPECT_EQ(j["crs"]["properties"]["name"], "urn:ogc:def:crs:EPSG::6676");
+    EXPECT_EQ(j["features"][0]["geometry"]["type"], "MultiLineString");
+    EXPECT_EQ(j["features"][1]["properties"]["runup_height"].get<double>(), up.height);
+}
+
 // ---------------------------------------------------------------------------
 // Fast checks.
 
@@ -390,7 +595,7 @@ TEST(SphHazard, GaugeFileNamedOldFormAndErrors) {
     fails("a,1,2\nb,1,north\n", "bad.csv line 2: y: 'north' is not a finite number");
     fails("a,1,2\n\na,3,4\n", "bad.csv line 3: gauge name 'a' is used twice");
     fails(",1,2\n", "bad.csv line 1: the gauge name is empty");
-    fails("# nothing\n", "bad.csv: no probe points");
+    fails("# nothing\n", "bad.csv: no gauge points");
     try {
         cmd::sph::read_probes(dir / "missing.csv");
         ADD_FAILURE();
@@ -402,7 +607,7 @@ TEST(SphHazard, GaugeFileNamedOldFormAndErrors) {
 TEST(SphHazard, BadGridFileNamesFileAndLayer) {
     const fs::path dir = scratch("badgrid");
     auto make = [&](const std::string& grid, const std::string& layer = "elevation") {
-        auto cfg = sphtest::make_config({{"fluid.max_speed", "1"}, {"hazard.grid", grid}, {"hazard.grid_layer", layer}});
+        auto cfg = sphtest::make_config({{"fluid.max-speed", "1"}, {"hazard.grid", grid}, {"hazard.grid-layer", layer}});
         cmd::sph::HazardRecorder rec(cfg, cmd::sph::Communicator{});
     };
     try {
@@ -418,7 +623,7 @@ TEST(SphHazard, BadGridFileNamesFileAndLayer) {
         make(grid.string(), "dem");
         ADD_FAILURE();
     } catch (const cmd::InputError& e) {
-        EXPECT_NE(std::string(e.what()).find("grid.cmd.h5: no grid layer 'dem' (hazard.grid_layer); its grid layers: "
+        EXPECT_NE(std::string(e.what()).find("grid.cmd.h5: no grid layer 'dem' (hazard.grid-layer); its grid layers: "
                                              "elevation"),
                   std::string::npos)
             << e.what();
@@ -435,13 +640,13 @@ TEST(SphHazard, BadGridFileNamesFileAndLayer) {
     }
     // Bad values name their key.
     try {
-        sphtest::make_config({{"fluid.max_speed", "1"}, {"hazard.every", "-1"}});
+        sphtest::make_config({{"fluid.max-speed", "1"}, {"hazard.every", "-1"}});
         ADD_FAILURE();
     } catch (const cmd::OptionError& e) {
         EXPECT_NE(std::string(e.what()).find("hazard.every: must be >= 0"), std::string::npos) << e.what();
     }
     // A model outside the grid.
-    auto cfg = sphtest::make_config({{"fluid.max_speed", "1"}, {"hazard.grid", grid.string()}});
+    auto cfg = sphtest::make_config({{"fluid.max-speed", "1"}, {"hazard.grid", grid.string()}});
     cmd::sph::HazardRecorder rec(cfg, cmd::sph::Communicator{});
     cmd::ParticleData p;
     p.push(50, 0, 0.5, cmd::kFluid, 1, 1);
@@ -530,15 +735,20 @@ TEST(SphHazard, SplitOverRanksGivesTheSameMapsAndForces) {
     EXPECT_GT(std::abs(f1[0]), 0.0);
 
     cmd::GridLayer elev("elevation", cmd::GridSpec{-1, -1, 0.2, 0.2, 20, 10}, -0.05f);
-    const auto ground = cmd::sph::hazard_ground(elev, nullptr, s.d0, all, serial, "test");
-    cmd::sph::HazardMaps whole(ground, s.d0, 0.2), split(ground, s.d0, 0.2);
+    const auto ground = cmd::sph::hazard_ground(elev, nullptr, 0.0, all, serial, "test");
+    cmd::sph::MapSettings ms;
+    ms.d0 = s.d0, ms.h = 1.2 * s.d0, ms.arrival_depth = 0.2;
+    ms.method = cmd::sph::DepthMethod::ColumnVolume;
+    cmd::sph::HazardMaps whole(ground, ms), split(ground, ms);
+    // The sums' path (the column volume); the kernel surface, whose verticals
+    // need the ranks together, is compared on 2-4 real ranks by sph_parallel_test.
     auto pw = whole.accumulate(all);
     auto p0 = split.accumulate(r0);
     cmd::sph::HazardMaps::combine(p0, split.accumulate(r1));
     whole.update(pw, 0.0);
     split.update(p0, 0.0);
     const auto a = whole.max_depth(), b = split.max_depth(), sa = whole.max_speed(), sb = split.max_speed();
-    EXPECT_EQ(a.values, b.values);
+    for (std::size_t c = 0; c < a.values.size(); ++c) EXPECT_NEAR(a.values[c], b.values[c], 1e-12) << c;
     for (std::size_t c = 0; c < sa.values.size(); ++c) EXPECT_NEAR(sa.values[c], sb.values[c], 1e-6) << c;
     EXPECT_GT(whole.wet_cells(), 0u);
     // The window: the elevation grid's cells (x0 + i dx) over the model only.

@@ -84,7 +84,10 @@ TsunamiRecord run_tsunami_case(const TsunamiCase& c, const fs::path& dir, const 
     KeyValues kv = {{"sph.dimensions", "2"},
                     {"fluid.c0", num(10 * std::sqrt(kG * d))},
                     {"time.end", num(c.end)},
-                    {"time.progress_every", "1e9"}};
+                    {"time.progress-every", "1e9"},
+                    // Explicit: the figures were measured with these, whatever the defaults become.
+                    {"sph.boundary", "dynamic"},
+                    {"sph.density-diffusion", "0"}};
     for (auto [k, v] : c.keys) {
         // File names in the keys are relative to the case's folder.
         for (const auto& [name, text] : c.files)
@@ -177,6 +180,35 @@ TsunamiRecord run_tsunami_case(const TsunamiCase& c, const fs::path& dir, const 
     r.wall_seconds = clock.seconds();
     r.steps = sim.step_count();
     return r;
+}
+
+double lab_profile_rms(double Hd, int tT, const std::vector<ProfilePoint>& simp, int* points) {
+    if (points) *points = 0;
+    std::vector<ProfilePoint> lab;
+    try {
+        lab = synolakis_lab_profile(Hd, tT);
+    } catch (const std::exception&) {
+        return std::nan("");
+    }
+    double se = 0;
+    int m = 0;
+    for (const auto& q : lab) {
+        auto it = std::lower_bound(simp.begin(), simp.end(), q.x, [](const ProfilePoint& p, double x) { return p.x < x; });
+        if (it == simp.begin() || it == simp.end()) continue;
+        const auto& p1 = *it;
+        const auto& p0 = *(it - 1);
+        const double e = p0.eta + (p1.eta - p0.eta) * (q.x - p0.x) / (p1.x - p0.x);
+        se += (e - q.eta) * (e - q.eta);
+        ++m;
+    }
+    if (points) *points = m;
+    return m ? std::sqrt(se / m) : std::nan("");
+}
+
+RunupPoint nearest_lab_runup(double Hd) {
+    const auto& lab = synolakis_lab_runup();
+    return *std::min_element(lab.begin(), lab.end(),
+                             [&](const RunupPoint& a, const RunupPoint& b) { return std::abs(a.H - Hd) < std::abs(b.H - Hd); });
 }
 
 TsunamiCase channel_case(int per_depth, double H, const std::string& density) {

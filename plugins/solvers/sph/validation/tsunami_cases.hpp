@@ -69,6 +69,14 @@ TsunamiRecord run_tsunami_case(const TsunamiCase& c, const std::filesystem::path
 std::string solitary_series(double H, double d, double duration, double theta0 = 3.8, double step = 0.002,
                             bool with_u = true);
 
+// A simulated profile (x/d, eta/d, x increasing) against the laboratory's at
+// t/T (synolakis_lab_profile): the RMS of eta/d at the lab's points inside the
+// simulated profile's range (linear between its samples); `points` how many.
+// NaN when there is no laboratory profile at t/T or no point falls inside.
+double lab_profile_rms(double H_over_d, int t_over_T, const std::vector<ProfilePoint>& sim, int* points = nullptr);
+// The laboratory's maximum run-up R/d (lab_runup.txt) for the wave nearest to H/d.
+RunupPoint nearest_lab_runup(double H_over_d);
+
 // The cases.
 // A solitary wave H/d through the inflow side (x+) of a channel of constant
 // depth d = 1 m, 20 m long with a wall at x = 0; gauges 2 .. 12 d from the side.

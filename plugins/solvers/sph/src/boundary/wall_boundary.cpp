@@ -28,7 +28,8 @@ const char* wall_treatment_name(WallTreatment t) {
 
 WallBoundary::WallBoundary(WallTreatment t, bool no_suction, int dim, const TaitEquationOfState& eos,
                            const std::array<double, 3>& gravity, double d0, bool gradient)
-    : t_(t), no_suction_(no_suction), gradient_(gradient), dim_(dim), d0_(d0), eos_(eos), g_(gravity) {}
+    : t_(t), no_suction_(no_suction), gradient_(gradient), dim_(dim), d0_(d0), eos_(eos),
+      g_(gravity) {}
 
 void WallBoundary::assign(ParticleSet& p, const CellList& cells, const CubicSplineKernel& kernel) const {
     counts_ = {};
@@ -38,10 +39,11 @@ void WallBoundary::assign(ParticleSet& p, const CellList& cells, const CubicSpli
 
 void WallBoundary::assign_modified(ParticleSet& p, const CellList& cells, const CubicSplineKernel& kernel) const {
     const double rho0 = eos_.rho0;
+    assigned_.assign(p.n_local, 0);
     auto run = [&](auto dim_tag) {
         constexpr int N = decltype(dim_tag)::value;
         for (std::size_t i = 0; i < p.n_local; ++i) {
-            if (!assigns(p, i)) continue;
+            if (p.kind[i] == kFluid || !has_normal(p, i)) continue;
             const double nx = p.bnx[i], ny = p.bny[i], nz = p.bnz[i];
             const double gx = p.x[i] + 2 * nx, gy = p.y[i] + 2 * ny, gz = p.z[i] + 2 * nz;
             // The ghost node's density from the water around it (corrected_interpolation.hpp,
@@ -57,6 +59,7 @@ void WallBoundary::assign_modified(ParticleSet& p, const CellList& cells, const 
                     hydro += V * W * (p.p[j] + p.rho[j] * (g_[0] * (p.x[i] - p.x[j]) + g_[1] * (p.y[i] - p.y[j]) +
                                                            g_[2] * (p.z[i] - p.z[j])));
                 });
+            assigned_[i] = 1;
             double rho = rho0;
             if (M.n == 0) {
                 ++counts_.dry;

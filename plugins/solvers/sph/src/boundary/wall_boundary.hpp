@@ -23,7 +23,9 @@
 // pushes water but cannot pull it (it holds no water up as it drains).
 #include <array>
 #include <cstddef>
+#include <cstdint>
 #include <string>
+#include <vector>
 
 #include "neighbours/cell_list.hpp"
 #include "scheme/cubic_spline_kernel.hpp"
@@ -52,7 +54,11 @@ public:
     // every boundary particle with adami, those with a normal with mdbc.
     bool assigns(const ParticleSet& p, std::size_t i) const {
         if (t_ == WallTreatment::Dynamic || p.kind[i] == 0) return false;
-        return t_ == WallTreatment::Adami || p.bnx[i] != 0.0f || p.bny[i] != 0.0f || p.bnz[i] != 0.0f;
+        if (t_ == WallTreatment::Adami) return true;
+        return i < assigned_.size() ? assigned_[i] != 0 : has_normal(p, i);
+    }
+    static bool has_normal(const ParticleSet& p, std::size_t i) {
+        return p.bnx[i] != 0.0f || p.bny[i] != 0.0f || p.bnz[i] != 0.0f;
     }
     // Sets density and pressure of the local boundary particles it assigns,
     // from the fluid particles (local and ghosts) that `cells` holds within
@@ -74,6 +80,7 @@ private:
     bool no_suction_ = false, gradient_ = false;
     int dim_ = 3;
     double d0_ = 1;
+    mutable std::vector<std::uint8_t> assigned_;  // mdbc: per local particle, this evaluation
     TaitEquationOfState eos_;
     std::array<double, 3> g_{0, 0, 0};
     mutable Counts counts_;

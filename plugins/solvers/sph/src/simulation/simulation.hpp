@@ -114,7 +114,7 @@ public:
     };
     const StepTimes& step_times() const { return times_; }
 
-    // The local particles as a particle file's data (with solver fields).
+    // The local particles as a particle file's data (with solver fields and the boundary particles' normals).
     ParticleData particles() const;
     // Local particles (0 .. n_local), then ghosts when refresh_neighbours() was
     // called since the last step.
@@ -148,8 +148,6 @@ private:
     template <bool Walls>
     void compute_rates_t(bool av, bool dd);
     void apply_eos(std::size_t begin, std::size_t end);
-    void concentration_gradient();  // shifting.cpp: grad C and grad . r of the local fluid
-    void shift_particles();
     void choose_dt();
     void wrap_and_remove();
     void check_faults() const;      // collective: every rank throws the first rank's fault
@@ -212,8 +210,6 @@ private:
     // Predictor-corrector: the state at t^n, and the rates of the last evaluation.
     std::vector<double> x0_, y0_, z0_, vx0_, vy0_, vz0_, rho0_;
     std::vector<double> ax_, ay_, az_, drho_, ux_, uy_, uz_;
-    // Particle shifting: grad C and grad . r at the half step.
-    std::vector<double> gcx_, gcy_, gcz_, divr_;
 };
 
 }  // namespace cmd::sph

@@ -1,0 +1,80 @@
+// The tsunami validations of issue 17 item 6 (label `long`): the cases of
+// validation/tsunami_cases.hpp (the same ones sph-tsunami-validation runs for
+// the README's figures) against the analytic solitary wave and Synolakis'
+// (1987) laboratory data (validation/data/synolakis/). The bars are the
+// issue's; each test's comment gives the figure it measured and its settings
+// (2D, dynamic boundary, no density diffusion, c0 = 10 sqrt(g d), alpha
+// 0.25; machine: AMD EPYC AVX-512, 2 shared cores). Where a bar is not met
+// the test says so (EXPECT_* on the figure, documented as a known failure
+// in the README) rather than widening it.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <unistd.h>
+
+#include "tsunami_cases.hpp"
+
+namespace fs = std::filesystem;
+using namespace cmd::sph;
+
+namespace {
+
+fs::path scratch(const std::string& name) {
+    const fs::path d = fs::temp_directory_path() / ("cmd_sph_tsunami_" + std::to_string(::getpid())) / name;
+    fs::create_directories(d);
+    return d;
+}
+
+}  // namespace
+
+// A solitary wave H/d = 0.2 through the inflow side (x+) of a channel 1 m
+// deep, 20 particles per depth: its crest at the gauges 2 .. 12 depths in
+// within 5 % of H (over 10 depths), its speed within 3 % of sqrt(g (d + H)),
+// the volume that came in within 2 % of the series' flux.
+TEST(SphTsunamiValidation, SolitaryWaveThroughTheInflowKeepsHeightAndSpeed) {
+    const double H = 0.2;
+    const TsunamiCase c = channel_case(20, H);
+    const TsunamiRecord r = run_tsunami_case(c, scratch("channel"));
+    std::vector<double> x, tp;
+    std::printf("channel, 20 per depth: crest");
+    for (const auto& g : r.gauges) {
+        x.push_back(g.x), tp.push_back(g.passage());
+        std::printf(" %.1f%%", 100 * g.max_in() / H);
+    }
+    const double cel = std::sqrt(9.81 * (1 + H)), speed = fitted_speed(x, tp);
+    const auto& z = r.forcing.at("inflow").at("sea");
+    const double vol = z.at("displaced_volume").get<double>() / z.at("prescribed_volume").get<double>();
+    std::printf(" of H at 2 .. 12 d in; speed %+.2f %%; volume %+.2f %% (%.0f s)\n", 100 * (speed / cel - 1),
+                100 * (vol - 1), r.wall_seconds);
+    for (const auto& g : r.gauges) EXPECT_NEAR(g.max_in() / H, 1.0, 0.05) << "gauge at x = " << g.x;
+    EXPECT_NEAR(speed / cel, 1.0, 0.03);
+    EXPECT_NEAR(vol, 1.0, 0.02);
+}
+
+// Synolakis' breaking wave H/d = 0.3 on the 1:19.85 beach (d = 0.15 m, the
+// laboratory's, 20 particles per depth), made as benchmark 4 sets it: the
+// maximum run-up within 15 % of the laboratory's (lab_runup.txt: H/d 0.298,
+// R/d 0.551); the surface profiles at t/T = 15, 20, 25, 30 against the
+// laboratory's (RMS error of eta/d stated, no bar in the issue).
+TEST(SphTsunamiValidation, BreakingWaveRunupAndProfiles) {
+    const double Hd = 0.3;
+    TsunamiCase c = beach_case(Hd, 0.15, 20, WaveSource::Initial, 40);
+    c.profile_times = {15, 20, 25, 30};
+    const TsunamiRecord r = run_tsunami_case(c, scratch("beach_0.3"));
+    const RunupPoint lab = nearest_lab_runup(Hd);
+    const double R = r.max_runup / c.spec.depth;
+    std::printf("H/d 0.3: run-up R/d %.4f against the laboratory's %.4f (%+.1f %%)", R, lab.R, 100 * (R / lab.R - 1));
+    for (const auto& [tT, prof] : r.profiles) {
+        int m = 0;
+        const double rms = lab_profile_rms(Hd, static_cast<int>(std::lround(tT)), prof, &m);
+        std::printf("; t/T %g: RMS eta/d %.4f (%d points)", tT, rms, m);
+        EXPECT_GT(m, 10) << "t/T " << tT;
+    }
+    std::printf(" (%.0f s)\n", r.wall_seconds);
+    EXPECT_NEAR(R / lab.R, 1.0, 0.15);
+}
