@@ -127,6 +127,34 @@ check unwritable_snapshot "snap_000001.h5.xmf" --solver sph --model "$work/model
   --case "$here/cases/poiseuille.ini" --output "$work/r7" --sph.time.end 1 --sph.time.output-every 0.5
 [ -f "$work/r7/snapshots/snap_000000.h5" ] || fail "unwritable_snapshot: first snapshot not kept"
 [ ! -e "$work/r7/snapshots/snap_000001.h5" ] || fail "unwritable_snapshot: a snapshot without its sidecar was left"
+# The tsunami forcing's bad input (issue 17 item 8): one line naming the file
+# and line (or the key), exit 1, before the first step (no output folder).
+printf 't,eta\n0,0\n100,0\n' >"$work/still.csv"
+printf 't,eta\n0,0\n1,0.1\n2,nan\n' >"$work/nan.csv"
+printf 't,eta\n0,0\n1,0.1\n1,0.2\n' >"$work/dup.csv"
+printf 't,x\n0,0\n0.5,0.1\n' >"$work/short.csv"
+grep -v '^periodic' "$here/cases/poiseuille.ini" >"$work/open_x.ini"  # the channel, x not periodic
+forcing_case() {  # name, sections...
+  local name=$1; shift
+  { cat "$work/open_x.ini"; printf '%b' "$@"; } >"$work/$name.ini"
+}
+forcing_case inflow_periodic '[domain]\nperiodic = x y\n[inflow.sea]\nside = x-\nseries = '"$work"'/still.csv\n'
+WANT=2 check inflow_periodic "inflow.sea.side: side x- is on a periodic axis" --solver sph --model "$work/model.h5" \
+  --case "$work/inflow_periodic.ini" --output "$work/f1" --sph.forces.gravity "0 0 -9.81"
+forcing_case inflow_nan '[domain]\nperiodic = y\n[inflow.sea]\nside = x-\nseries = '"$work"'/nan.csv\n'
+check inflow_nan "nan.csv line 4: value 1: 'nan' is not a finite number" --solver sph --model "$work/model.h5" \
+  --case "$work/inflow_nan.ini" --output "$work/f2" --sph.forces.gravity "0 0 -9.81"
+forcing_case inflow_times '[domain]\nperiodic = y\n[inflow.sea]\nside = x-\nseries = '"$work"'/dup.csv\n'
+check inflow_times "dup.csv line 4: time 1 does not come after 1 (line 3): times must increase" --solver sph \
+  --model "$work/model.h5" --case "$work/inflow_times.ini" --output "$work/f3" --sph.forces.gravity "0 0 -9.81"
+forcing_case inflow_dry '[domain]\nperiodic = y\n[inflow.sea]\nside = x-\nseries = '"$work"'/still.csv\nstill-water-level = -5\n'
+check inflow_dry "inflow.sea: side x-: no water below the still-water level -5 m" --solver sph --model "$work/model.h5" \
+  --case "$work/inflow_dry.ini" --output "$work/f4" --sph.forces.gravity "0 0 -9.81"
+forcing_case paddle_short '[domain]\nperiodic = x y\n[paddle.p]\ngroup = 1\ntrajectory = '"$work"'/short.csv\n'
+check paddle_short "short.csv line 3: the trajectory ends at t = 0.5 s, before the run does (time.end = 1 s)" \
+  --solver sph --model "$work/model.h5" --case "$work/paddle_short.ini" --output "$work/f5" \
+  --sph.forces.gravity "0 0 -9.81" --sph.time.end 1
+for k in 1 2 3 4 5; do [ ! -e "$work/f$k/snapshots" ] || fail "forcing error $k: snapshots were written"; done
 "$CMDSOLVE" --help-plugin sph --plugin-path "$CMDHUB_PLUGIN_PATH" >"$work/help.out" || fail "--help-plugin"
 grep -q "time.end <real> (default 1)" "$work/help.out" || fail "--help-plugin lacks time.end with its default"
 echo "PASS"

@@ -4,7 +4,12 @@
 // evaluations per second, bytes per particle, the share of time in each part
 // of the step (Simulation::step_times), and on several ranks the bytes
 // communicated per step and the load imbalance.
-//   [mpirun -np P] bench_sph_dam_break_3d [steps = 20] [particles per a = 28] [cross-stream particles = 113]
+//   [mpirun -np P] bench_sph_dam_break_3d [steps = 20] [particles per a = 28] [cross-stream particles = 113] [inflow]
+// `inflow` (issue 17): the tank's wall behind the water column (x-) is taken
+// away and the side made an inflow holding the still level there (a series
+// t,eta = 0,0 .. 1e3,0 in BENCH_DIR or /tmp): the same dam break, fed from a
+// reservoir through the buffer zone; the share of the step in the forcing's
+// bookkeeping (conversions, refilling, levels, buffer densities) is printed.
 // The defaults make about 300,000 particles (issue 7's strong-scaling case);
 // 28 28 50 is the 152,320-particle case of issue 6.
 #include <mpi.h>
@@ -14,6 +19,8 @@
 #include <ctime>
 #include <cstdio>
 #include <cstdlib>
+#include <fstream>
+#include <string>
 
 #include "cmdhub/options.hpp"
 #include "cmdhub/report.hpp"
@@ -27,20 +34,31 @@ int main(int argc, char** argv) {
     const int steps = argc > 1 ? std::atoi(argv[1]) : 20;
     const int per_a = argc > 2 ? std::atoi(argv[2]) : 28;
     const int ny = argc > 3 ? std::atoi(argv[3]) : 113;
+    const bool inflow = argc > 4 && std::string(argv[4]) == "inflow";
     const double a = 0.3, g = 9.81;
     cmd::sph::CaseConfig cfg;
     cmd::OptionSet set("sph");
     cfg.declare(set);
     set.set("fluid.nu", "1e-6");
     set.set("fluid.max-speed", std::to_string(std::sqrt(2 * g * 2 * a)));
+    const cmd::ParticleData all = cmd::sph::dam_break_model(a, per_a, 3.0, false, ny);
+    double fluid_x0 = 1e300;
+    for (std::size_t i = 0; i < all.size(); ++i)
+        if (all.kind[i] == cmd::kFluid) fluid_x0 = std::min(fluid_x0, all.x[i]);
+    if (inflow) {
+        const char* dir = std::getenv("BENCH_DIR");
+        const std::string series = std::string(dir ? dir : "/tmp") + "/bench_inflow_still_" + std::to_string(r) + ".csv";
+        std::ofstream(series) << "t,eta\n0,0\n1000,0\n";
+        set.set("inflow.reservoir.side", "x-");
+        set.set("inflow.reservoir.series", series);
+    }
     cfg.finalize();
     cmd::sph::StartState st;
-    {
-        // Every rank makes the model and keeps an even share; the start migrates it.
-        const cmd::ParticleData all = cmd::sph::dam_break_model(a, per_a, 3.0, false, ny);
-        for (std::size_t i = static_cast<std::size_t>(r); i < all.size(); i += static_cast<std::size_t>(P))
+    // Every rank keeps an even share of the model; the start migrates it.
+    // With the inflow, the wall behind the water (x < the column's first layer) goes.
+    for (std::size_t i = static_cast<std::size_t>(r); i < all.size(); i += static_cast<std::size_t>(P))
+        if (!inflow || all.kind[i] == cmd::kFluid || all.x[i] > fluid_x0 - 0.5 * a / per_a)
             st.particles.push(all.x[i], all.y[i], all.z[i], all.kind[i], all.id[i], all.group[i]);
-    }
     st.d0 = a / per_a;
     cmd::sph::Simulation sim(cfg, std::move(st), comm);
     const std::size_t nf = sim.fluid_count(), nb = sim.boundary_count();
@@ -69,6 +87,7 @@ int main(int argc, char** argv) {
     const double rss = comm.sum(static_cast<double>(cmd::peak_memory_bytes()));
     const cmd::sph::Simulation::StepTimes& t1 = sim.step_times();
     // Per part of the step, summed over the ranks (seconds of wall time each rank spent there).
+    const double forcing = comm.sum(t1.forcing - t0.forcing);
     const double parts[4] = {comm.sum(t1.neighbours - t0.neighbours), comm.sum(t1.density_forces - t0.density_forces),
                              comm.sum(t1.integration - t0.integration),
                              comm.sum(t1.communication - t0.communication)};
@@ -95,6 +114,8 @@ int main(int argc, char** argv) {
             accounted += parts[k];
         }
         std::printf("; other %.1f %%\n", 100 * (1 - accounted / wall_sum));
+        if (inflow)
+            std::printf("inflow (x-, still level held): its own bookkeeping %.2f %% of the step (wall time, all ranks)\n", 100 * forcing / wall_sum);
         std::printf("bytes per particle: %.0f held by the solver's arrays (largest rank, with its ghosts); %.0f peak "
                     "resident memory "
                     "(all ranks) / particles\n", bpp, rss / static_cast<double>(nf + nb));
