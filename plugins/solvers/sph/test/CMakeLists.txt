@@ -9,6 +9,7 @@ cmd_add_test(NAME sph_hydrostatic_long_test SOURCES test_hydrostatic.cpp LIBRARI
              LABELS long TIMEOUT 3000)
 target_compile_definitions(sph_hydrostatic_long_test PRIVATE SPH_LONG=1)
 cmd_add_test(NAME sph_run_test SOURCES test_run.cpp LIBRARIES cmd_sph_engine cmd_sph_validation)
+cmd_add_test(NAME sph_time_step_test SOURCES test_time_step.cpp LIBRARIES cmd_sph_engine cmd_sph_validation)
 # Distributed runs against the one-process run, at 1-4 ranks (issue 7).
 cmd_add_test(NAME sph_parallel_test SOURCES test_parallel.cpp LIBRARIES cmd_sph_engine cmd_sph_validation MPI_RANKS 1 2 3 4
              TIMEOUT 900)
@@ -34,3 +35,14 @@ target_link_libraries(sph_explore_forcing PRIVATE cmd_sph_engine cmd_sph_validat
 # The tsunami validations (issue 17 item 6) against the solitary wave and Synolakis' laboratory data.
 cmd_add_test(NAME sph_tsunami_validation_long_test SOURCES test_tsunami_validation.cpp
              LIBRARIES cmd_sph_tsunami_cases GTest::gtest LABELS long TIMEOUT 7200)
+# The portable pair-loop kernels (the only ones off x86-64) forced on x86:
+# the kernel, channel, run and 2-rank tests again on that path (issue 15 item 5).
+foreach(t sph_kernel_test sph_channel_test sph_run_test sph_time_step_test)
+  add_test(NAME ${t}_portable COMMAND ${t})
+  set_tests_properties(${t}_portable PROPERTIES ENVIRONMENT "CMDHUB_SPH_SIMD=portable" TIMEOUT 600)
+endforeach()
+add_test(NAME sph_parallel_test_np_2_portable
+         COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} 2 --oversubscribe -x CMDHUB_SPH_SIMD $<TARGET_FILE:sph_parallel_test>)
+set_tests_properties(sph_parallel_test_np_2_portable PROPERTIES
+                     ENVIRONMENT "CMDHUB_SPH_SIMD=portable;OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1"
+                     TIMEOUT 900 PROCESSORS 2)
