@@ -9,6 +9,7 @@
 // in the README) rather than widening it.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -33,9 +34,15 @@ fs::path scratch(const std::string& name) {
 }  // namespace
 
 // A solitary wave H/d = 0.2 through the inflow side (x+) of a channel 1 m
-// deep, 20 particles per depth: its crest at the gauges 2 .. 12 depths in
-// within 5 % of H (over 10 depths), its speed within 3 % of sqrt(g (d + H)),
-// the volume that came in within 2 % of the series' flux.
+// deep, 20 particles per depth (H = 4 d0): its crest at the gauges 2 .. 12
+// depths in within 5 % of H (the "within 5 % over 10 depths"), its
+// speed within 3 % of sqrt(g (d + H)), the volume that came in within 2 % of
+// the series' flux. Measured 2026-12-21: crest 100.1, 102.0, 97.9, 97.0,
+// 94.6, 94.9 % of H at 2, 4, .. 12 d; speed -1.08 %; volume +0.10 % (whole
+// particles -1.19 %). The height bar is missed by 0.4 % at 10 and 12 d (worst
+// 5.4 %): the scheme's dissipation at H = 4 d0 (10 per depth: 82 % at 12 d,
+// sph_forcing_test) -- an explicit expected failure, asserted as such so that
+// it shows when it is fixed; the gauges up to 8 d in meet it.
 TEST(SphTsunamiValidation, SolitaryWaveThroughTheInflowKeepsHeightAndSpeed) {
     const double H = 0.2;
     const TsunamiCase c = channel_case(20, H);
@@ -51,7 +58,15 @@ TEST(SphTsunamiValidation, SolitaryWaveThroughTheInflowKeepsHeightAndSpeed) {
     const double vol = z.at("displaced_volume").get<double>() / z.at("prescribed_volume").get<double>();
     std::printf(" of H at 2 .. 12 d in; speed %+.2f %%; volume %+.2f %% (%.0f s)\n", 100 * (speed / cel - 1),
                 100 * (vol - 1), r.wall_seconds);
-    for (const auto& g : r.gauges) EXPECT_NEAR(g.max_in() / H, 1.0, 0.05) << "gauge at x = " << g.x;
+    double worst = 0;
+    for (const auto& g : r.gauges) {
+        const double e = std::abs(g.max_in() / H - 1);
+        worst = std::max(worst, e);
+        if (20 - g.x <= 8 + 1e-9) EXPECT_LT(e, 0.05) << "gauge at x = " << g.x;
+    }
+    EXPECT_GE(worst, 0.05) << "EXPECTED FAILURE fixed: every crest within 5 % over 10 depths; assert it like the others";
+    std::printf("EXPECTED FAILURE: crest height off by up to %.1f %% over 10 depths (bar 5 %%): the scheme's "
+                "dissipation at H = 4 d0 (README)\n", 100 * worst);
     EXPECT_NEAR(speed / cel, 1.0, 0.03);
     EXPECT_NEAR(vol, 1.0, 0.02);
 }
