@@ -88,6 +88,9 @@ int main(int argc, char** argv) {
     const cmd::sph::Simulation::StepTimes& t1 = sim.step_times();
     // Per part of the step, summed over the ranks (seconds of wall time each rank spent there).
     const double forcing = comm.sum(t1.forcing - t0.forcing);
+    // Per rank: on several ranks the forcing's per-step reductions also hold
+    // the time a rank waits there for the others (the inflow is on few ranks).
+    const double forcing_min = comm.min(t1.forcing - t0.forcing), forcing_max = comm.max(t1.forcing - t0.forcing);
     const double parts[4] = {comm.sum(t1.neighbours - t0.neighbours), comm.sum(t1.density_forces - t0.density_forces),
                              comm.sum(t1.integration - t0.integration),
                              comm.sum(t1.communication - t0.communication)};
@@ -115,7 +118,9 @@ int main(int argc, char** argv) {
         }
         std::printf("; other %.1f %%\n", 100 * (1 - accounted / wall_sum));
         if (inflow)
-            std::printf("inflow (x-, still level held): its own bookkeeping %.2f %% of the step (wall time, all ranks)\n", 100 * forcing / wall_sum);
+            std::printf("inflow (x-, still level held): its bookkeeping %.2f %% of the step (wall time, all ranks; per "
+                        "rank %.3g .. %.3g s of %.3g s, waiting at its reductions included)\n",
+                        100 * forcing / wall_sum, forcing_min, forcing_max, wall);
         std::printf("bytes per particle: %.0f held by the solver's arrays (largest rank, with its ghosts); %.0f peak "
                     "resident memory "
                     "(all ranks) / particles\n", bpp, rss / static_cast<double>(nf + nb));

@@ -93,3 +93,23 @@ TEST(SphTsunamiValidation, BreakingWaveRunupAndProfiles) {
     std::printf(" (%.0f s)\n", r.wall_seconds);
     EXPECT_NEAR(R / lab.R, 1.0, 0.15);
 }
+
+// The same solitary wave H/d = 0.3 (d = 0.15 m, 10 particles per depth, to
+// t/T = 60) made three ways -- benchmark 4's initial condition, Goring's
+// paddle, the inflow side -- gives the same maximum run-up within 5 % (of
+// the initial condition's).
+TEST(SphTsunamiValidation, ThreeWaysSameRunup) {
+    const double Hd = 0.3, d = 0.15;
+    double R[3] = {0, 0, 0};
+    const WaveSource src[3] = {WaveSource::Initial, WaveSource::Paddle, WaveSource::Inflow};
+    const char* name[3] = {"initial", "paddle", "inflow"};
+    for (int k = 0; k < 3; ++k) {
+        const TsunamiCase c = beach_case(Hd, d, 10, src[k], 60);
+        const TsunamiRecord r = run_tsunami_case(c, scratch(std::string("three_") + name[k]));
+        R[k] = r.max_runup / d;
+        std::printf("%s: maximum run-up R/d %.4f at t/T %.1f (%.0f s)\n", name[k], R[k],
+                    (r.max_runup_time - c.time_origin) / c.T(), r.wall_seconds);
+    }
+    EXPECT_NEAR(R[1] / R[0], 1.0, 0.05) << "paddle against initial";
+    EXPECT_NEAR(R[2] / R[0], 1.0, 0.05) << "inflow against initial";
+}
