@@ -27,6 +27,15 @@ cmd_add_test(NAME sph_wall_pressure_test SOURCES test_wall_pressure.cpp LIBRARIE
 cmd_add_test(NAME sph_wall_pressure_long_test SOURCES test_wall_pressure.cpp LIBRARIES cmd_sph_engine cmd_sph_validation
              LABELS long TIMEOUT 3000)
 target_compile_definitions(sph_wall_pressure_long_test PRIVATE SPH_LONG=1)
+# Tsunami forcing (issue 17): inflow boundaries, wave makers, initial waves.
+cmd_add_test(NAME sph_forcing_test SOURCES test_forcing.cpp LIBRARIES cmd_sph_engine cmd_sph_validation TIMEOUT 900)
+cmd_add_test(NAME sph_forcing_parallel_test SOURCES test_forcing_parallel.cpp LIBRARIES cmd_sph_engine cmd_sph_validation
+             MPI_RANKS 1 2 MPI_MAIN TIMEOUT 900)
+add_executable(sph_explore_forcing explore_forcing.cpp)
+target_link_libraries(sph_explore_forcing PRIVATE cmd_sph_engine cmd_sph_validation GTest::gtest)
+# The tsunami validations (issue 17 item 6) against the solitary wave and Synolakis' laboratory data.
+cmd_add_test(NAME sph_tsunami_validation_long_test SOURCES test_tsunami_validation.cpp
+             LIBRARIES cmd_sph_tsunami_cases GTest::gtest LABELS long TIMEOUT 7200)
 # The portable pair-loop kernels (the only ones off x86-64) forced on x86:
 # the kernel, channel, run and 2-rank tests again on that path (issue 15 item 5).
 foreach(t sph_kernel_test sph_channel_test sph_run_test sph_time_step_test)

@@ -11,6 +11,8 @@
 
 #include "cmdhub/options.hpp"
 
+#include "forcing/forcing_config.hpp"
+
 namespace cmd::sph {
 
 // What the case says about one boundary group ([boundary.GROUP]).
@@ -72,11 +74,15 @@ struct CaseConfig {
     double hazard_arrival_depth = 0;
     std::optional<double> hazard_wet_depth;     // not given: d0/2
     bool hazard_forces = false;
+    // [inflow.NAME], [paddle.NAME], [initial-wave.NAME] (issue 17, forcing/):
+    // the per-instance keys' "NAME:value" strings by key, parsed into `forcing`.
+    std::map<std::string, std::vector<std::string>> forcing_keys;
     // [sensors] (hazard/pressure_sensor.hpp)
     std::optional<std::string> sensors_file;    // not given: no pressure sensors
     std::optional<double> sensors_every;        // 0 or not given: every step
 
     void declare(OptionSet& set);
+    void declare_forcing(OptionSet& set);
     // Checks values and their combinations; throws OptionError naming the key.
     // Fills the derived fields below.
     void finalize();
@@ -85,6 +91,7 @@ struct CaseConfig {
     std::array<bool, 3> is_periodic{false, false, false};
     std::array<bool, 6> is_open{};  // x-, x+, y-, y+, z-, z+
     std::map<std::int32_t, BoundaryGroup> groups;
+    ForcingConfig forcing;
     double dt = 0;                 // time.dt, 0 when not given (dt = alpha d0 / c0)
     std::vector<double> min, max;  // domain.min, domain.max; empty when not given
     double sound_speed() const { return c0 ? *c0 : 10.0 * max_speed.value_or(0.0); }

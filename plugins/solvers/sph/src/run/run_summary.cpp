@@ -80,6 +80,19 @@ void summarise_run(const Simulation& sim, const RunOutput& out, const HazardReco
         if (f.restarted) j["hazard"]["restart"] = f.hazard_restart;
     }
 
+    // The tsunami forcing (issue 17): water in and out through each inflow side, paddles' strokes.
+    if (sim.forcing().active()) {
+        j["forcing"] = sim.forcing().summary();
+        const nlohmann::json inflows = j["forcing"].value("inflow", nlohmann::json::object());
+        for (const auto& [name, z] : inflows.items()) {
+            report.say("sph: inflow " + name + ": " + std::to_string(z["entered_particles"].get<std::uint64_t>()) +
+                       " particles entered, " + std::to_string(z["left_particles"].get<std::uint64_t>()) +
+                       " left; volume in " + to_text(z["displaced_volume"].get<double>()) + " " +
+                       z["volume_unit"].get<std::string>() + " against " +
+                       to_text(z["prescribed_volume"].get<double>()) + " from the series' flux");
+        }
+    }
+
     std::string o = "sph: " + std::to_string(steps) + " steps to t = " + to_text(sim.time()) + " s in " + hms(wall) +
                     " (" + to_text(static_cast<double>(steps) / std::max(wall, 1e-9)) + " steps/s, " + to_text(pps) +
                     " fluid particle-steps/s";
