@@ -135,6 +135,12 @@ void OptionSet::add(const std::string& name, const std::string& help, std::optio
          {[this, &t, name](const std::string& v) { t = parse_integer(v, owner_ + "." + name); },
           [&t] { return t ? std::to_string(*t) : kNotGiven; }});
 }
+void OptionSet::add(const std::string& name, const std::string& help, std::optional<bool>& t) {
+    t.reset();
+    bind({name, "bool", "", help, false, true},
+         {[this, &t, name](const std::string& v) { t = parse_bool(v, owner_ + "." + name); },
+          [&t] { return t ? std::string(*t ? "true" : "false") : kNotGiven; }});
+}
 void OptionSet::add(const std::string& name, const std::string& help, std::optional<std::string>& t) {
     t.reset();
     bind({name, "text", "", help, false, true},

@@ -64,6 +64,7 @@ public:
     void add(const std::string& name, const std::string& help, std::optional<double>& target);
     void add(const std::string& name, const std::string& help, std::optional<int>& target);
     void add(const std::string& name, const std::string& help, std::optional<std::int64_t>& target);
+    void add(const std::string& name, const std::string& help, std::optional<bool>& target);
     void add(const std::string& name, const std::string& help, std::optional<std::string>& target);
     void add(const std::string& name, const std::string& help, std::optional<std::vector<double>>& target);
     // Repeatable text option: every occurrence is appended (e.g. several fluid boxes).
