@@ -137,6 +137,7 @@ void detail::write_attributes(hid_t f, const ParticleAttributes& a) {
     h5::set_attr(f, "n0", static_cast<std::int32_t>(a.n0));
     h5::set_attr(f, "smoothing_length", a.smoothing_length);
     h5::set_attr(f, "crs_epsg", static_cast<std::int32_t>(a.crs_epsg));
+    if (!a.lattice.empty()) h5::set_attr(f, "lattice", a.lattice);
     h5::set_attr(f, "time", a.time);
     h5::set_attr(f, "step", a.step);
 }
@@ -236,6 +237,7 @@ ParticleData read_particle_file_rows(const fs::path& path, ParticleAttributes* a
         a->n0 = h5::get_attr<std::int32_t>(f, "n0", file);
         a->smoothing_length = h5::get_attr<double>(f, "smoothing_length", file);
         a->crs_epsg = h5::get_attr<std::int32_t>(f, "crs_epsg", file);
+        a->lattice = h5::has_attr(f, "lattice") ? h5::get_attr_string(f, "lattice", file) : std::string();
         a->time = h5::get_attr<double>(f, "time", file);
         a->step = h5::get_attr<std::int64_t>(f, "step", file);
         a->schema_version = v;

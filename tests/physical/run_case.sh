@@ -19,7 +19,8 @@
 #       checks (a) and (b) on a model cut out of the grids through building 1,
 #       periodic across the cut; then the same model with the cut side left
 #       open as the writer before issue 15 item 3 made it (physical-case
-#       clip-edges): check (a) must fail, naming building 1.
+#       clip-edges, on the simple cubic lattice whose column rule it
+#       re-applies): check (a) must fail, naming building 1.
 # PHYSICAL_KEEP=1 keeps the snapshots (otherwise deleted when the test passes).
 # Extra cmdsolve options (e.g. --sph.time.end 1) may follow WORKDIR.
 set -u
@@ -91,7 +92,11 @@ case $what in
   cut-buildings)
     check --run "$work/run" || fail "physical checks"
     # Control: the cut side open, as the writer left it before; the water must get into building 1.
-    "$PHYSICAL_CASE" clip-edges "$work/model.h5" "$work/model-open.h5" || fail "clip-edges"
+    # clip-edges re-applies the paper's column rule, so the control is made on the simple cubic lattice.
+    # shellcheck disable=SC2086
+    "$CMDCONVERT" --from cmd --to particles --input "$work/case.cmd.h5" --output "$work/model-sc.h5" $opts \
+        --particles.lattice sc --report "$work/convert-sc.json" >/dev/null || fail "cmdconvert (sc) exit $?"
+    "$PHYSICAL_CASE" clip-edges "$work/model-sc.h5" "$work/model-open.h5" || fail "clip-edges"
     "$MPIEXEC" -np "$ranks" --oversubscribe "$CMDSOLVE" --solver sph --model "$work/model-open.h5" \
         --case "$here/$ini" --output "$work/run-open" "$@" >"$work/run-open.out" || { cat "$work/run-open.out"; fail "cmdsolve (open shell) exit"; }
     "$PHYSICAL_CASE" check --cmd "$work/case.cmd.h5" --model "$work/model-open.h5" --run "$work/run-open" >"$work/check-open.out" &&

@@ -56,6 +56,10 @@ struct ParticleAttributes {
     int n0 = 0;                    // boundary thickness in layers
     double smoothing_length = 0;   // h, m
     int crs_epsg = 0;              // 0 when unknown
+    // The particle lattice of a model ("sc" simple cubic, "bcc" body-centred
+    // cubic; cmd_schema/particle-file.md); "" when the file does not say
+    // (files written before it): optional, so the schema version is unchanged.
+    std::string lattice;
     double time = 0;               // s (snapshots)
     std::int64_t step = 0;         // (snapshots)
     // The file's convention (kParticleSchemaVersion above): read from the

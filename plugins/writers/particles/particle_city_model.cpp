@@ -108,6 +108,18 @@ struct ProgressTick {
 
 }  // namespace
 
+Lattice parse_lattice(const std::string& text, const std::string& option) {
+    if (text == "sc") return Lattice::SC;
+    if (text == "bcc") return Lattice::BCC;
+    throw OptionError(option + ": '" + text + "' is not a lattice (sc: simple cubic, the paper's; bcc: body-centred cubic)");
+}
+
+const char* lattice_name(Lattice l) { return l == Lattice::SC ? "sc" : "bcc"; }
+
+double bcc_cube_side(double d0) { return std::cbrt(2.0) * d0; }
+
+double lattice_cell(Lattice l, double d0) { return l == Lattice::SC ? d0 : 0.5 * bcc_cube_side(d0); }
+
 std::string Extent::text() const {
     std::ostringstream o;
     o.precision(10);
@@ -166,7 +178,8 @@ std::vector<double> resample(const GridLayer& layer, const GridSpec& target, Res
     return out;
 }
 
-ModelGrid make_model_grid(const Dataset& data, double d0, const std::optional<Extent>& extent) {
+ModelGrid make_model_grid(const Dataset& data, double d0, const std::optional<Extent>& extent, Lattice lattice) {
+    // d0 here is the cell size (lattice_cell): the particle spacing for SC.
     const GridLayer& elev = need_grid(data, "elevation");
     const GridLayer& height = need_grid(data, "building_height");
     if (!(d0 > 0) || !std::isfinite(d0)) throw OptionError("particles.d0: must be a positive number, not " + num(d0));
@@ -194,6 +207,7 @@ ModelGrid make_model_grid(const Dataset& data, double d0, const std::optional<Ex
         throw OptionError("particles.d0: " + num(d0) + " m gives " + num(std::floor(fx) * std::floor(fy)) +
                           " particle columns over " + e.text() + "; use a larger d0 or a smaller extent");
     ModelGrid g;
+    g.lattice = lattice;
     g.spec.x0 = e.xmin;
     g.spec.y0 = e.ymin;
     g.spec.dx = g.spec.dy = d0;
@@ -234,7 +248,9 @@ ModelGrid make_model_grid(const Dataset& data, double d0, const std::optional<Ex
 
 // ---------------------------------------------------------------------------
 
-BoundaryParticleSampler::BoundaryParticleSampler(double d0, int n0) : d0_(d0), n0_(n0) {
+BoundaryParticleSampler::BoundaryParticleSampler(double d0, int n0, Lattice lattice)
+    : d0_(d0), n0_(n0), lattice_(lattice), layer_(lattice == Lattice::SC ? d0 : bcc_cube_side(d0)),
+      radius_(lattice == Lattice::SC ? n0 : 2 * n0) {
     if (!(d0 > 0) || !std::isfinite(d0)) throw OptionError("particles.d0: must be a positive number, not " + num(d0));
     if (n0 < 1) throw OptionError("particles.n0: the boundary thickness must be at least 1 layer, not " + std::to_string(n0));
 }
@@ -268,7 +284,8 @@ std::vector<double> BoundaryParticleSampler::neighbourhood_min(const std::vector
 }
 
 std::vector<std::uint32_t> BoundaryParticleSampler::column_counts(const ModelGrid& g) const {
-    const std::size_t n = g.size(), nx = g.spec.nx, ny = g.spec.ny, r = static_cast<std::size_t>(n0_);
+    if (g.lattice != lattice_) throw Error("particles: the model grid's lattice is not the sampler's");
+    const std::size_t n = g.size(), nx = g.spec.nx, ny = g.spec.ny, r = static_cast<std::size_t>(radius_);
     std::vector<double> Z(n);
     for (std::size_t k = 0; k < n; ++k) Z[k] = g.top(k);
     // The neighbourhood reaches n0 columns beyond the model's edge, where the
@@ -282,15 +299,20 @@ std::vector<std::uint32_t> BoundaryParticleSampler::column_counts(const ModelGri
             const std::size_t k = j * nx + i;
             padded[jp * px + ip] = in ? Z[k] : g.beyond(k);
         }
-    const std::vector<double> mp = neighbourhood_min(padded, px, py, n0_);
+    const std::vector<double> mp = neighbourhood_min(padded, px, py, radius_);
     std::vector<double> m(n);
     for (std::size_t j = 0; j < ny; ++j)
         std::copy(mp.begin() + static_cast<std::ptrdiff_t>((j + r) * px + r),
                   mp.begin() + static_cast<std::ptrdiff_t>((j + r) * px + r + nx), m.begin() + static_cast<std::ptrdiff_t>(j * nx));
     std::vector<std::uint32_t> counts(n);
     for (std::size_t k = 0; k < n; ++k) {
-        // Paper 2.(1)b: a = 0 .. floor((Z - min_N Z) / d0 + 1/2) + (n0 - 1).
-        double layers = std::floor((Z[k] - m[k]) / d0_ + 0.5);
+        if (!g.is_column(k % nx, k / nx)) {
+            counts[k] = 0;  // bcc: a cell between columns
+            continue;
+        }
+        // Paper 2.(1)b: a = 0 .. floor((Z - min_N Z) / d0 + 1/2) + (n0 - 1)
+        // (bcc: the layer spacing a for d0).
+        double layers = std::floor((Z[k] - m[k]) / layer_ + 0.5);
         if (layers > kMaxLayers) {
             std::size_t i = k % g.spec.nx, j = k / g.spec.nx;
             throw InputError("the boundary column at (" + num(g.spec.xc(i)) + ", " + num(g.spec.yc(j)) +
@@ -321,8 +343,10 @@ std::size_t BoundaryParticleSampler::sample(const ModelGrid& g, const std::vecto
             // to the ground.
             const double ground = g.z[k];
             const std::int32_t b = g.h[k] > 0 ? g.building[k] : kGroundGroup;
+            // The top particle's depth below Z: d0/2 (SC); a/4 (A), 3a/4 (B).
+            const double top = lattice_ == Lattice::SC ? 0.5 * d0_ : (g.is_b(i) ? 0.75 : 0.25) * layer_;
             for (std::uint32_t a = 0; a < counts[k]; ++a) {
-                const double z = Z - (a + 0.5) * d0_;
+                const double z = Z - top - a * layer_;
                 out.x[q + a] = x;
                 out.y[q + a] = y;
                 out.z[q + a] = z;
@@ -471,6 +495,7 @@ std::string add_side_walls(ModelGrid& g, const std::string& sides, double top, i
     w2.spec.x0 = g.spec.x0 - static_cast<double>(wx0) * g.spec.dx;
     w2.spec.y0 = g.spec.y0 - static_cast<double>(wy0) * g.spec.dy;
     w2.resampled = g.resampled;
+    w2.lattice = g.lattice;
     // A wall is ground at the wall top, not a building.
     w2.z.assign(NX * NY, top);
     w2.h.assign(NX * NY, 0.0);
@@ -492,7 +517,9 @@ std::string add_side_walls(ModelGrid& g, const std::string& sides, double top, i
     return out;
 }
 
-FluidParticleSampler::FluidParticleSampler(double d0, double clearance_d0) : d0_(d0), clearance_(clearance_d0 * d0) {
+FluidParticleSampler::FluidParticleSampler(double d0, double clearance_d0, Lattice lattice)
+    : d0_(d0), lattice_(lattice), layer_(lattice == Lattice::SC ? d0 : 0.5 * bcc_cube_side(d0)) {
+    clearance_ = clearance_d0 * layer_;
     // Columns are d0 apart, so a fluid particle can only come within d0/2 of
     // a boundary particle of its own column, whose top particle is d0/2 below Z.
     if (!(clearance_d0 >= 0) || !std::isfinite(clearance_d0))
@@ -532,23 +559,29 @@ FluidParticleSampler::Columns FluidParticleSampler::columns(const ModelGrid& g,
                 if (c.region[k] != 0) continue;  // an earlier region has it
                 const double S = fr.surface(g, k), depth = S - g.top(k);
                 if (!(depth > 0)) continue;  // dry: a roof above the water
-                // Levels S - (m + 1/2) d0 >= Z + clearance (1e-9 d0 for rounding).
-                double levels = std::floor((depth - clearance_) / d0_ - 0.5 + 1e-9);
+                // Levels S - (m + 1/2) d0 >= Z + clearance (1e-9 d0 for rounding);
+                // bcc: half-layers Z + (n + 1/2) a/2 <= S - clearance, the same count.
+                double levels = std::floor((depth - clearance_) / layer_ - 0.5 + 1e-9);
                 if (levels > kMaxLayers)
                     throw OptionError("fluid region '" + fr.text + "' would stack " + num(levels) +
                                       " particles in a column at (" + num(s.xc(i)) + ", " + num(s.yc(j)) + ")");
                 const auto n = levels < 0 ? 0u : static_cast<std::uint32_t>(levels) + 1;
+                // bcc: half-layers n = 0, 2, .. in B columns, 1, 3, .. in A columns, none between columns.
+                const std::uint32_t particles = lattice_ == Lattice::SC ? n
+                                                : !g.is_column(i, j)    ? 0u
+                                                : g.is_b(i)             ? (n + 1) / 2
+                                                                        : n / 2;
                 c.region[k] = static_cast<std::uint16_t>(r + 1);
-                c.count[k] = n;
-                c.per_region[r] += n;
+                c.count[k] = particles;
+                c.per_region[r] += particles;
                 // What was asked here and what is made.
                 if (f.open_columns++ == 0) f.layers_min = f.layers_max = n;
                 f.layers_min = std::min(f.layers_min, n), f.layers_max = std::max(f.layers_max, n);
                 f.surface_min = std::min(f.surface_min, S), f.surface_max = std::max(f.surface_max, S);
                 f.depth_asked_min = std::min(f.depth_asked_min, depth);
                 f.depth_asked_max = std::max(f.depth_asked_max, depth);
-                f.volume_asked += depth * d0_ * d0_;
-                const double diff = n * d0_ - depth;
+                f.volume_asked += depth * s.dx * s.dy;
+                const double diff = n * layer_ - depth;
                 if (std::abs(diff) > std::abs(f.largest_difference)) f.largest_difference = diff;
             }
         }
@@ -585,10 +618,12 @@ std::size_t FluidParticleSampler::sample(const ModelGrid& g, const std::vector<F
             if (c.region[k] == 0) continue;
             const double x = g.spec.xc(i), S = regions[c.region[k] - 1].surface(g, k);
             const auto group = static_cast<std::int32_t>(c.region[k]);
+            // bcc: from the solid surface up, Z + a/4 + m a (B), Z + 3a/4 + m a (A).
+            const double a = 2 * layer_, bottom = g.top(k) + (g.is_b(i) ? 0.25 : 0.75) * a;
             for (std::uint32_t m = 0; m < c.count[k]; ++m, ++q) {
                 out.x[q] = x;
                 out.y[q] = y;
-                out.z[q] = S - (m + 0.5) * d0_;
+                out.z[q] = lattice_ == Lattice::SC ? S - (m + 0.5) * d0_ : bottom + m * a;
                 out.kind[q] = kFluid;
                 out.id[q] = next_id++;
                 out.group[q] = group;

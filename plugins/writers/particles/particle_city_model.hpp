@@ -29,6 +29,26 @@ struct Extent {
     std::string text() const;
 };
 
+// The lattice the particles sit on. Simple cubic (SC, the paper's): columns d0
+// apart, layers d0 apart, each particle the d0 cube centred on it. Body-
+// centred cubic (bcc, issue 16 item 2: SC is linearly unstable at
+// h = 1.2 d0 with the cubic spline, bcc is stable): the conventional cube
+// side a = 2^(1/3) d0, so that each particle still stands for d0^3 and its
+// mass rho0 d0^3 is unchanged; the ModelGrid's cells are a/2 wide, columns
+// stand at the cells with (i - i0) and (j - j0) both even (A columns) or both
+// odd (B columns), so A columns form a square grid of spacing a and B the
+// same grid offset by (a/2, a/2); particles in a column are a apart, B a/2
+// above or below A. Solid below a surface Z: A at Z - a/4 - k a, B at
+// Z - 3a/4 - k a; fluid above it: B at Z + a/4 + k a, A at Z + 3a/4 + k a, so
+// that a flat surface has particle layers a/2 apart, the surface half a layer
+// from each side, and walls on cell faces the same horizontally.
+enum class Lattice { SC, BCC };
+// "sc" or "bcc"; throws OptionError naming `option` otherwise.
+Lattice parse_lattice(const std::string& text, const std::string& option);
+const char* lattice_name(Lattice l);
+// The bcc cube side a = 2^(1/3) d0.
+double bcc_cube_side(double d0);
+
 // Codes of the grid layer `elevation_source` (cmd_schema/layers.md): where
 // each cell's elevation comes from.
 enum ElevationSource : std::uint8_t {
@@ -51,6 +71,15 @@ struct ModelGrid {
     std::vector<std::uint8_t> source;    // elevation_source codes; empty without that grid
     bool resampled = false;              // false when the input grids were used as they are
     std::size_t i0 = 0, i1 = 0, j0 = 0, j1 = 0;
+    Lattice lattice = Lattice::SC;       // SC: cells of d0; bcc: cells of a/2 (above)
+
+    // Whether cell (i, j) holds a particle column: SC every cell, bcc the
+    // cells with i - i0 and j - j0 both even (A) or both odd (B).
+    bool is_column(std::size_t i, std::size_t j) const {
+        return lattice == Lattice::SC || ((i + i0 + j + j0) % 2 == 0);
+    }
+    // bcc: a B column (i - i0 odd); false for A columns and SC.
+    bool is_b(std::size_t i) const { return lattice == Lattice::BCC && ((i + i0) % 2 == 1); }
 
     std::size_t size() const { return spec.size(); }
     bool in_extent(std::size_t i, std::size_t j) const { return i >= i0 && i < i1 && j >= j0 && j < j1; }
@@ -73,7 +102,12 @@ struct ModelGrid {
 // a missing grid, nodata or NaN inside the extent, a negative height, an
 // elevation_source of code 0 (no data) or not a code, or an extent the grids
 // do not cover; OptionError for a bad d0 or extent.
-ModelGrid make_model_grid(const Dataset& data, double d0, const std::optional<Extent>& extent);
+// `cell` is the ModelGrid's cell size: d0 for SC, a/2 for bcc
+// (lattice_cell); `lattice` is stored in the grid.
+ModelGrid make_model_grid(const Dataset& data, double cell, const std::optional<Extent>& extent,
+                          Lattice lattice = Lattice::SC);
+// The ModelGrid cell of a lattice of particle spacing d0: d0 (SC), a/2 (bcc).
+double lattice_cell(Lattice l, double d0);
 
 // Side walls (beyond the paper): `thickness` columns of ground at `top`
 // added outside the extent on each of `sides` (any of x- x+ y- y+, space- or
@@ -96,10 +130,13 @@ std::vector<double> resample(const GridLayer& layer, const GridSpec& target, Res
 //   A_ij = floor((Z_ij - min_N Z) / d0 + 1/2) + (n0 - 1),
 // N the (2 n0 + 1)^2 neighbourhood of (i, j), where columns beyond the model's
 // edge have the top ModelGrid::beyond gives. Every particle gets its normal
-// (boundary_normal below).
+// (boundary_normal below). On the bcc lattice the same rule with the layer
+// spacing a for d0 and N the (4 n0 + 1)^2 cells of a/2 (n0 a either side),
+// in the columns only: Z - a/4 - k a (A) or Z - 3a/4 - k a (B),
+// k = 0 .. floor((Z - min_N Z) / a + 1/2) + (n0 - 1).
 class BoundaryParticleSampler {
 public:
-    BoundaryParticleSampler(double d0, int n0);
+    BoundaryParticleSampler(double d0, int n0, Lattice lattice = Lattice::SC);
 
     // min over the clipped (2 r + 1)^2 neighbourhood of every point; separable
     // (row minima, then column minima of those), O(size * (2 r + 1)).
@@ -122,6 +159,9 @@ public:
 private:
     double d0_;
     int n0_;
+    Lattice lattice_;
+    double layer_;  // spacing of a column's particles: d0 (SC), a (bcc)
+    int radius_;    // neighbourhood radius in cells: n0 (SC), 2 n0 (bcc)
 };
 
 // The normal of boundary particles (issue 16, for the modified dynamic
@@ -170,9 +210,17 @@ struct FluidRegion {
 // fluid is ever inside a building and (clearance >= 0, columns d0 apart) none
 // is within d0/2 of a boundary particle. A column in several regions belongs
 // to the first.
+//
+// On the bcc lattice the fluid is laid from the solid surface up, so that it
+// continues the boundary's lattice (above): half-layers of a/2 at
+// Z + (n + 1/2) a/2, n = 0, 1, ..., n even in B columns, odd in A columns,
+// kept while the half-layer's centre is at least clearance * a/2 below the
+// water surface S (clearance 1/2: depths rounded down to whole half-layers,
+// 0: to the nearest). Each cell of a/2 in a region counts for the area and
+// the asked volume; the particles stand in its columns (half the cells).
 class FluidParticleSampler {
 public:
-    FluidParticleSampler(double d0, double clearance_d0);
+    FluidParticleSampler(double d0, double clearance_d0, Lattice lattice = Lattice::SC);
 
     // Which region owns each column and how many particles it gets there.
     // What a region asked and what it made (issue 20 item 1), over its open
@@ -184,7 +232,7 @@ public:
         std::size_t open_columns = 0;
         double surface_min = INFINITY, surface_max = -INFINITY;  // S asked, m
         double depth_asked_min = INFINITY, depth_asked_max = -INFINITY;  // S - Z, m
-        std::uint32_t layers_min = 0, layers_max = 0;  // fluid particles per open column
+        std::uint32_t layers_min = 0, layers_max = 0;  // layers per open column (bcc: half-layers of a/2)
         double volume_asked = 0;           // sum (S - Z) d0^2, m^3
         double largest_difference = 0;     // made - asked depth (layers d0 - (S - Z)) largest in magnitude, m
         Extent made_box;                   // faces of the box's columns: the box as the lattice makes it
@@ -207,10 +255,14 @@ public:
                        const std::function<void(std::size_t)>& progress = {}) const;
 
     double clearance() const { return clearance_; }
+    // The thickness of one layer of `layers` above: d0 (SC), a/2 (bcc).
+    double layer() const { return layer_; }
 
 private:
     double d0_;
     double clearance_;  // metres
+    Lattice lattice_;
+    double layer_;
 };
 
 }  // namespace cmd::particles

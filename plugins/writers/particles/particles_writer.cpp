@@ -57,10 +57,16 @@ public:
         o.add_repeatable("fluid-depth",
                          "xmin,ymin,xmax,ymax,depth: water `depth` m above the ground elevation over the box",
                          fluid_depths_);
+        o.add("lattice",
+              "bcc: body-centred cubic, cube side 2^(1/3) d0 (particle volume d0^3), stable at h = 1.2 d0 (issue 16); "
+              "sc: simple cubic d0 apart, the paper's (linearly unstable at h = 1.2 d0: water at rest moves); "
+              "not given: bcc in 3D, sc for a transect",
+              lattice_);
         o.add("fluid-clearance",
-              "the lowest fluid particle's centre at least this far above the ground or roof surface, in units of "
-              "d0 (>= 0; 0.5: depths rounded down to whole layers, 0: to the nearest)",
-              clearance_, 0.5);
+              "sc: the lowest fluid particle's centre at least this far above the ground or roof surface, in units of "
+              "d0; bcc: the highest fluid half-layer's centre at least this far below the water surface, in units of "
+              "a/2 (>= 0; 0.5: depths rounded down to whole layers, 0: to the nearest); not given: 0.5 (sc), 0 (bcc)",
+              clearance_);
         o.add("walls",
               "close these sides of the model (any of x- x+ y- y+) with walls n0 columns thick up to wall-top, "
               "standing outside the extent (their inner faces on its edges), so that water stays in; beyond the paper",
@@ -100,6 +106,13 @@ private:
             if (extent_) throw OptionError("particles.transect: give either particles.transect or particles.extent");
             transect = Transect::parse(*transect_, "particles.transect");
         }
+        const Lattice lattice = lattice_ ? parse_lattice(*lattice_, "particles.lattice")
+                                         : transect ? Lattice::SC : Lattice::BCC;
+        if (transect && lattice != Lattice::SC)
+            throw OptionError("particles.lattice: a transect is a 2D model on the simple cubic (sc) lattice");
+        // The ModelGrid's cell: d0 (sc), a/2 (bcc); bcc layers are a apart.
+        const double cell = lattice_cell(lattice, d0);
+        const double layer = lattice == Lattice::SC ? d0 : bcc_cube_side(d0);
         std::vector<FluidRegion> regions;
         for (const auto& t : fluid_boxes_)
             regions.push_back(FluidRegion::parse(t, FluidRegion::Form::Surface, "particles.fluid-box"));
@@ -110,7 +123,7 @@ private:
         // A transect: one row of columns along the line, and the fluid boxes
         // as intervals of it (transect.hpp).
         ModelGrid grid = transect ? make_transect_grid(data, d0, *transect)
-                                  : make_model_grid(data, d0, extent);  // throws for a missing grid or bad d0
+                                  : make_model_grid(data, cell, extent, lattice);  // throws for a missing grid or bad d0
         if (transect) regions = transect_regions(regions, *transect, d0);
         // The extent as asked and as made (whole d0 columns from its south-west corner).
         const GridSpec& es = data.grids.at("elevation").spec;
@@ -133,14 +146,22 @@ private:
                 for (const auto& r : regions)
                     wall_top = std::max(wall_top, r.form == FluidRegion::Form::Surface ? r.value : zmax + r.value);
                 wall_top += 2 * d0;
+                if (lattice == Lattice::BCC) {
+                    // A whole number of cube sides above the lowest ground, so
+                    // that the walls' lattice continues the water's there.
+                    double zmin = INFINITY;
+                    for (double z : grid.z) zmin = std::min(zmin, z);
+                    wall_top = zmin + std::ceil((wall_top - zmin) / layer - 1e-9) * layer;
+                }
             }
-            walls = add_side_walls(grid, walls_, wall_top, n0_, "particles.walls");
+            // n0 layers thick: n0 cells (sc), 2 n0 cells of a/2 (bcc).
+            walls = add_side_walls(grid, walls_, wall_top, lattice == Lattice::SC ? n0_ : 2 * n0_, "particles.walls");
         }
         // The extent's columns in the (possibly walled) grid.
-        const Extent inner{grid.spec.x0 + static_cast<double>(grid.i0) * d0, grid.spec.y0 + static_cast<double>(grid.j0) * d0,
-                           grid.spec.x0 + static_cast<double>(grid.i1) * d0, grid.spec.y0 + static_cast<double>(grid.j1) * d0};
-        BoundaryParticleSampler boundary(d0, n0_);
-        FluidParticleSampler fluid(d0, clearance_);
+        const Extent inner{grid.spec.x0 + static_cast<double>(grid.i0) * cell, grid.spec.y0 + static_cast<double>(grid.j0) * cell,
+                           grid.spec.x0 + static_cast<double>(grid.i1) * cell, grid.spec.y0 + static_cast<double>(grid.j1) * cell};
+        BoundaryParticleSampler boundary(d0, n0_, lattice);
+        FluidParticleSampler fluid(d0, clearance_.value_or(lattice == Lattice::SC ? 0.5 : 0.0), lattice);
         const std::vector<std::uint32_t> bcount = boundary.column_counts(grid);
         const FluidParticleSampler::Columns fcols = fluid.columns(grid, regions);
         std::size_t n_boundary = 0;
@@ -179,6 +200,7 @@ private:
         attr.d0 = d0;
         attr.n0 = n0_;
         attr.smoothing_length = 1.2 * d0;  // paper 2.(2)a: h = 1.2 d0
+        attr.lattice = lattice_name(lattice);
         attr.crs_epsg = transect ? 0 : data.meta.crs_epsg;  // a transect's x-z plane is not the map's
         const std::filesystem::path transect_grid =
             std::filesystem::path(output).replace_extension("").string() + ".transect.cmd.h5";
@@ -203,6 +225,8 @@ private:
         r["total"] = n;
         r["d0"] = d0;
         r["n0"] = n0_;
+        r["lattice"] = lattice_name(lattice);
+        r["cell"] = cell;
         r["smoothing_length"] = attr.smoothing_length;
         r["crs_epsg"] = attr.crs_epsg;
         r["fluid_clearance"] = fluid.clearance();
@@ -217,7 +241,7 @@ private:
         // inner faces on its edges.
         std::string walls_line;
         if (!walls.empty()) {
-            const double t = n0_ * d0;
+            const double t = n0_ * layer;
             nlohmann::json faces = nlohmann::json::array();
             std::string where;
             std::istringstream in(walls);
@@ -230,9 +254,11 @@ private:
                          to_fixed(std::min(face, outer), length_digits(d0)) + " .. " +
                          to_fixed(std::max(face, outer), length_digits(d0));
             }
-            r["walls"] = {{"sides", walls}, {"top", wall_top}, {"thickness_columns", n0_}, {"thickness", t},
+            const int cells = lattice == Lattice::SC ? n0_ : 2 * n0_;
+            r["walls"] = {{"sides", walls}, {"top", wall_top}, {"thickness_columns", cells}, {"thickness", t},
                           {"faces", faces}};
-            walls_line = "particles: walls outside the extent, " + std::to_string(n0_) + " columns (" +
+            walls_line = "particles: walls outside the extent, " + std::to_string(cells) +
+                         (lattice == Lattice::SC ? " columns (" : " cells of a/2 (") +
                          to_fixed(t, length_digits(d0)) + " m) thick, top at z = " + to_fixed(wall_top, length_digits(d0)) +
                          " m: " + where + " m (inner faces on the extent's edges)";
         }
@@ -299,7 +325,7 @@ private:
                      {"resampled", grid.resampled}};
         // Per region: the water asked against the water made (issue 20 item 1).
         const int ld = length_digits(d0);
-        const double cell = d0 * d0, cube = d0 * d0 * d0;
+        const double area = cell * cell, cube = d0 * d0 * d0;
         nlohmann::json rj = nlohmann::json::array();
         std::vector<std::string> region_lines;
         for (std::size_t k = 0; k < regions.size(); ++k) {
@@ -307,7 +333,7 @@ private:
             const auto& f = fcols.figures[k];
             const bool surface = fr.form == FluidRegion::Form::Surface;
             const double made = static_cast<double>(fcols.per_region[k]) * cube;
-            const double dmade_min = f.layers_min * d0, dmade_max = f.layers_max * d0;
+            const double dmade_min = f.layers_min * fluid.layer(), dmade_max = f.layers_max * fluid.layer();
             const double pct = f.volume_asked > 0 ? 100.0 * (made - f.volume_asked) / f.volume_asked : 0.0;
             rj.push_back({{"group", k + 1},
                           {"form", surface ? "surface" : "depth"},
@@ -316,7 +342,7 @@ private:
                           {"particles", fcols.per_region[k]},
                           {"columns", f.columns},
                           {"open_columns", f.open_columns},
-                          {"open_area", static_cast<double>(f.open_columns) * cell},
+                          {"open_area", static_cast<double>(f.open_columns) * area},
                           {"surface", {{"min", f.surface_min}, {"max", f.surface_max}}},
                           {"depth_asked", {{"min", f.depth_asked_min}, {"max", f.depth_asked_max}}},
                           {"depth_made", {{"min", dmade_min}, {"max", dmade_max}}},
@@ -332,10 +358,11 @@ private:
                                (surface ? "fluid-box " : "fluid-depth ") + fr.text + "): water surface " +
                                range(f.surface_min, f.surface_max, ld, " m") + " over " +
                                with_commas(f.open_columns) + " columns (" +
-                               significant(static_cast<double>(f.open_columns) * cell) + " m2); depth asked " +
+                               significant(static_cast<double>(f.open_columns) * area) + " m2); depth asked " +
                                range(f.depth_asked_min, f.depth_asked_max, ld, " m") + ", made " +
                                range(dmade_min, dmade_max, ld, " m") + " (" +
-                               range(f.layers_min, f.layers_max, 0, " layers") + "); volume asked " +
+                               range(f.layers_min, f.layers_max, 0, lattice == Lattice::SC ? " layers" : " half-layers") +
+                               "); volume asked " +
                                significant(f.volume_asked) + " m3, made " + significant(made) + " m3 (" +
                                (pct >= 0 ? "+" : "") + to_fixed(pct, 2) + " %); largest depth difference " +
                                (f.largest_difference >= 0 ? "+" : "") + to_fixed(f.largest_difference, ld) + " m";
@@ -351,7 +378,11 @@ private:
         ctx.report.say("particles: " + with_commas(n_boundary) + " boundary + " + with_commas(fcols.total) +
                        " fluid = " + with_commas(n) + " particles (d0 " + to_fixed(d0, 3) + " m, n0 " +
                        std::to_string(n0_) + ", " + std::to_string(grid.spec.nx) + " x " +
-                       std::to_string(grid.spec.ny) + " columns" + (grid.resampled ? ", resampled" : "") + ")");
+                       std::to_string(grid.spec.ny) + " columns" +
+                       (lattice == Lattice::SC ? std::string()
+                                               : std::string(" of a/2 = ") + to_fixed(cell, 3) +
+                                                     " m, bcc lattice: cube side a = " + to_fixed(layer, 3) + " m") +
+                       (grid.resampled ? ", resampled" : "") + ")");
         if (transect)
             ctx.report.say("particles: a 2D transect from (" + to_text(transect->x0, 10) + ", " +
                            to_text(transect->y0, 10) + ") to (" + to_text(transect->x1, 10) + ", " +
@@ -361,8 +392,8 @@ private:
         for (const auto& w : warnings) ctx.report.say(w);
         if (!walls_line.empty()) ctx.report.say(walls_line);
         if (!rounded_text.empty())
-            ctx.report.say("particles: rounded to whole columns of d0 = " + to_fixed(d0, length_digits(d0) + 1) +
-                           " m: " + rounded_text);
+            ctx.report.say(std::string("particles: rounded to whole columns of ") + (lattice == Lattice::SC ? "d0" : "a/2") +
+                           " = " + to_fixed(cell, length_digits(d0) + 1) + " m: " + rounded_text);
         for (const auto& line : region_lines) ctx.report.say(line);
         ctx.report.say("particles: bounds x " + to_fixed(lo[0], 2) + " .. " + to_fixed(hi[0], 2) + ", y " +
                        to_fixed(lo[1], 2) + " .. " + to_fixed(hi[1], 2) + ", z " + to_fixed(lo[2], 2) + " .. " +
@@ -375,7 +406,8 @@ private:
     int n0_ = 2;
     std::optional<std::vector<double>> extent_, transect_;
     std::vector<std::string> fluid_boxes_, fluid_depths_;
-    double clearance_ = 0.5;
+    std::optional<std::string> lattice_;
+    std::optional<double> clearance_;
     std::string walls_;
     std::optional<double> wall_top_;
 };

@@ -25,3 +25,11 @@ cmd_add_test(NAME sph_wall_pressure_test SOURCES test_wall_pressure.cpp LIBRARIE
 cmd_add_test(NAME sph_wall_pressure_long_test SOURCES test_wall_pressure.cpp LIBRARIES cmd_sph_engine cmd_sph_validation
              LABELS long TIMEOUT 3000)
 target_compile_definitions(sph_wall_pressure_long_test PRIVATE SPH_LONG=1)
+# Water at rest in a walled basin made by the particles writer (issue 16
+# item 2): to 6 s in the default label, to 20 s in the long one.
+cmd_add_test(NAME sph_basin_model_test SOURCES test_basin_model.cpp LIBRARIES cmd_sph_engine cmd_sph_validation)
+cmd_add_test(NAME sph_basin_model_long_test SOURCES test_basin_model.cpp LIBRARIES cmd_sph_engine cmd_sph_validation
+             LABELS long TIMEOUT 3000)
+target_compile_definitions(sph_basin_model_long_test PRIVATE SPH_LONG=1)
+cmd_test_depends(sph_basin_model_test cmd_writer_particles)
+cmd_test_depends(sph_basin_model_long_test cmd_writer_particles)

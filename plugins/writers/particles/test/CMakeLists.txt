@@ -5,6 +5,9 @@ cmd_add_test(NAME particles_model_test SOURCES test_particle_city_model.cpp LIBR
 cmd_add_test(NAME particles_writer_test SOURCES test_particles_writer.cpp)
 add_dependencies(particles_writer_test cmd_writer_particles)
 target_include_directories(particles_writer_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+cmd_add_test(NAME particles_bcc_test SOURCES test_particles_bcc.cpp)
+add_dependencies(particles_bcc_test cmd_writer_particles)
+target_include_directories(particles_bcc_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 
 # cmdconvert --from cmd --to particles (needs the cmd reader: a build with
 # CMDHUB_PLUGINS set must list cmd too).

@@ -73,13 +73,24 @@ struct Run {
     fs::path file;
 };
 
+// The writer's tests of the paper's rule (SPEC 9) run on its simple cubic
+// lattice: `lattice sc` unless the options name a lattice or a transect (sc
+// anyway). The bcc lattice, the 3D default, has its own tests
+// (test_particles_bcc.cpp), which pass `lattice bcc`.
+inline void set_options(cmd::OptionSet& set, const Options& opts) {
+    bool named = false;
+    for (const auto& [k, v] : opts) named = named || k == "lattice" || k == "transect";
+    if (!named) set.set("lattice", "sc");
+    for (const auto& [k, v] : opts) set.set(k, v);
+}
+
 // Writes `data` with the registry's `particles` writer and reads it back.
 inline Run run_writer(const cmd::Dataset& data, const Options& opts, const std::string& name) {
     cmd::PluginRegistry reg(cmd::PluginRegistry::default_search_path({}));
     auto writer = reg.writer("particles");
     cmd::OptionSet set("particles");
     writer->declare_options(set);
-    for (const auto& [k, v] : opts) set.set(k, v);
+    set_options(set, opts);
     cmd::Report report;
     report.quiet = true;
     cmd::Context ctx{report};
@@ -101,7 +112,7 @@ inline std::string write_error(const cmd::Dataset& data, const Options& opts, co
     report.quiet = true;
     cmd::Context ctx{report};
     try {
-        for (const auto& [k, v] : opts) set.set(k, v);
+        set_options(set, opts);
         writer->write(data, out, ctx);
     } catch (const cmd::Error& e) {
         return e.what();

@@ -29,8 +29,8 @@ void CaseConfig::declare(OptionSet& s) {
     s.add("sph.xsph-epsilon", "XSPH epsilon (Monaghan 1989); 0: off", xsph_epsilon, 0.5);
     s.add("sph.cell-factor", "neighbour cell size = cell-factor h (>= 2)", cell_factor, 2.5);
     s.add("sph.artificial-viscosity", "Monaghan artificial viscosity alpha; 0: off", artificial_viscosity, 0.0);
-    s.add("sph.density-diffusion", "delta-SPH density diffusion delta (Molteni & Colagrossi 2009, 0.1 usual); 0: off", density_diffusion, 0.0);
-    s.add("sph.density-diffusion-hydrostatic", "with density-diffusion: diffuse only the departure from the hydrostatic density (Fourtakas et al. 2019), so that water at rest under gravity stays at rest; beyond the paper", density_diffusion_hydrostatic, false);
+    s.add("sph.density-diffusion", "delta-SPH density diffusion delta (Molteni & Colagrossi 2009, 0.1 usual); 0: off", density_diffusion, 0.1);
+    s.add("sph.density-diffusion-hydrostatic", "with density-diffusion: diffuse only the departure from the hydrostatic density (Fourtakas et al. 2019), so that water at rest under gravity stays at rest; beyond the paper", density_diffusion_hydrostatic, true);
     s.add("sph.reorder-every", "reorder particles by cell every this many steps (memory locality); 0: never", reorder_every, 100);
     s.add("sph.no-slip-beta-max", "cap on beta = 1 + d_B / d_A in the Morris et al. (1997) no-slip extrapolation (their 1.5)", no_slip_beta_max, 1.5);
     s.add("sph.viscosity-lattice-correction", "divide nu by the Morris operator's d0-lattice sum (0.973 at h = 1.2 d0), so that the discrete viscosity equals nu; beyond the paper", viscosity_lattice_correction, false);

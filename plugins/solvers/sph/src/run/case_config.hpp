@@ -39,8 +39,8 @@ struct CaseConfig {
     bool hydrostatic_start = true;
     // [sph]
     double h_factor = 1.2, xsph_epsilon = 0.5, cell_factor = 2.5;
-    double artificial_viscosity = 0, density_diffusion = 0;
-    bool density_diffusion_hydrostatic = false;
+    double artificial_viscosity = 0, density_diffusion = 0.1;
+    bool density_diffusion_hydrostatic = true;
     int reorder_every = 100;  // 0: never (an asked-for value, not "not given")
     double no_slip_beta_max = 1.5;
     bool viscosity_lattice_correction = false;

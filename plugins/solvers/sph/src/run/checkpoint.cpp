@@ -39,6 +39,7 @@ RunStart load_start(const CaseConfig& cfg, const fs::path& model, const Communic
         ParticleAttributes a;
         s.particles = read_share(model, &a, comm, {});
         s.d0 = a.d0;
+        s.lattice = a.lattice;
         run.schema_version = a.schema_version;
         if (!(s.d0 > 0)) throw InputError(model.string() + ": attribute d0 is missing or not positive");
         // A snapshot used as a model keeps its fields but starts at t = 0.

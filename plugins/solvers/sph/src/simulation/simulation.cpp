@@ -160,6 +160,9 @@ Simulation::Simulation(const CaseConfig& cfg, StartState start, Communicator com
 
     const bool have_fields = m.has_solver_fields() && m.density.size() == n && m.vx.size() == n;
     std::map<std::int32_t, double> top;  // per fluid group, along -g
+    // The water surface above the top particle: half the layer spacing
+    // (particle-file.md): a/4 on the bcc lattice, d0/2 on the simple cubic.
+    const double surface_above_top = start.lattice == "bcc" ? 0.25 * std::cbrt(2.0) * d0_ : 0.5 * d0_;
     const double gnorm = std::sqrt(g_[0] * g_[0] + g_[1] * g_[1] + g_[2] * g_[2]);
     auto height = [&](std::size_t i) {
         return gnorm > 0 ? -(g_[0] * parts_.x[i] + g_[1] * parts_.y[i] + g_[2] * parts_.z[i]) / gnorm : 0.0;
@@ -167,7 +170,7 @@ Simulation::Simulation(const CaseConfig& cfg, StartState start, Communicator com
     for (std::size_t i = 0; i < n; ++i)
         if (parts_.kind[i] == kFluid) {
             auto it = top.find(parts_.group[i]);
-            const double hgt = height(i) + 0.5 * d0_;
+            const double hgt = height(i) + surface_above_top;
             if (it == top.end()) top[parts_.group[i]] = hgt;
             else it->second = std::max(it->second, hgt);
         }

@@ -44,6 +44,10 @@ struct StartState {
     std::vector<double> tree;
     int tree_parts = 0;
     double d0 = 0;
+    // The model's lattice (ParticleAttributes::lattice): "bcc" puts a fluid
+    // body's surface a/4 = 2^(1/3) d0 / 4 above its top particle (half its
+    // layer spacing a/2), anything else d0/2; for the hydrostatic start.
+    std::string lattice;
     double time = 0;
     std::int64_t step = 0;
     bool from_checkpoint = false;
