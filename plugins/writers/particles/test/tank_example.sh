@@ -3,7 +3,9 @@
 # run as a user runs it (ctest particles_tank_example; needs CMDCONVERT,
 # CMDSOLVE, MPIEXEC and CMDHUB_PLUGIN_PATH in the environment):
 #   doc/tank_cmd.py -> cmdconvert --from cmd --to particles -> mpirun cmdsolve (5 steps)
-# and checks the lines the README tells the user to check.
+# and checks the lines the README tells the user to check (on the simple
+# cubic lattice, whose figures the README works out; the bcc default has its
+# own tests, test_particles_bcc.cpp).
 #   tank_example.sh WORKDIR
 set -u
 here=$(cd "$(dirname "$0")/.." && pwd)
@@ -17,7 +19,7 @@ cd "$work" || fail "cd $work"
 /usr/bin/python3 "$here/doc/tank_cmd.py" tank.cmd.h5 || fail "tank_cmd.py"
 "$CMDCONVERT" --from cmd --to particles --input tank.cmd.h5 --output tank.h5 \
     --particles.fluid-box=0,0,1.228,1,0.55 --particles.walls="x- x+ y- y+" --particles.wall-top 1 \
-    --report tank.json >convert.out || { cat convert.out; fail "cmdconvert exit"; }
+    --particles.lattice sc --report tank.json >convert.out || { cat convert.out; fail "cmdconvert exit"; }
 cat convert.out
 expect() { grep -qF -- "$1" convert.out || fail "cmdconvert did not print: $1"; }
 expect "particles: 61,588 boundary + 82,350 fluid = 143,938 particles (d0 0.020 m, n0 2, 165 x 54 columns)"

@@ -32,6 +32,7 @@ void CaseConfig::declare(OptionSet& s) {
     s.add("sph.density-diffusion", "delta-SPH density diffusion delta (Molteni & Colagrossi 2009, 0.1 usual); 0: off", density_diffusion, 0.1);
     s.add("sph.density-diffusion-hydrostatic", "with density-diffusion: diffuse only the departure from the hydrostatic density (Fourtakas et al. 2019), so that water at rest under gravity stays at rest; beyond the paper", density_diffusion_hydrostatic, true);
     s.add("sph.reorder-every", "reorder particles by cell every this many steps (memory locality); 0: never", reorder_every, 100);
+    s.add("sph.no-slip", "Morris et al. (1997) no-slip extrapolation in the viscous term at every boundary particle with a normal (the particle file's, schema 2): the wall is the plane through the particle + its normal; false: only at groups given boundary.GROUP.wall-point", no_slip, true);
     s.add("sph.no-slip-beta-max", "cap on beta = 1 + d_B / d_A in the Morris et al. (1997) no-slip extrapolation (their 1.5)", no_slip_beta_max, 1.5);
     s.add("sph.viscosity-lattice-correction", "divide nu by the Morris operator's d0-lattice sum (0.973 at h = 1.2 d0), so that the discrete viscosity equals nu; beyond the paper", viscosity_lattice_correction, false);
     s.add("sph.viscosity-lattice-sheared", "with viscosity-lattice-correction: use the lattice sum averaged over the offsets of particle layers sliding past each other along x (0.978 at h = 1.2 d0), the lattice of a plane shear flow, instead of the aligned lattice's; beyond the paper", viscosity_lattice_sheared, false);
@@ -46,7 +47,7 @@ void CaseConfig::declare(OptionSet& s) {
     s.add("domain.min", "domain box minimum (x y z), m; not given: the model's bounds, less d0/2 on periodic axes, less 10 h on others", domain_min);
     s.add("domain.max", "domain box maximum (x y z), m; not given: the model's bounds, plus d0/2 on periodic axes, plus 10 h on others", domain_max);
     s.add_repeatable("boundary.*.velocity", "prescribed velocity of boundary group GROUP ([boundary.GROUP] velocity = vx vy vz), m/s; default 0 0 0", boundary_velocity);
-    s.add_repeatable("boundary.*.wall-point", "a point on the wall of boundary group GROUP: turns on Morris et al. (1997) no-slip extrapolation for it, m", boundary_wall_point);
+    s.add_repeatable("boundary.*.wall-point", "a point on the wall of boundary group GROUP: the group's wall is the plane through it (Morris et al. 1997 no-slip extrapolation; its particles' normals are taken from the plane), m", boundary_wall_point);
     s.add_repeatable("boundary.*.wall-normal", "the wall's normal, pointing into the fluid (with wall-point); default 0 0 1", boundary_wall_normal);
     s.add("restart.from", "checkpoint file (checkpoint.json) to continue from; not given: start from the model", restart_from);
     s.add("restart.hazard", "continue: the hazard maps, gauges and forces continue from the checkpoint's (a case whose hazard or probes settings differ is an error); afresh: they start again at the restart", restart_hazard, "continue");

@@ -210,7 +210,7 @@ void Simulation::compute_rates() {
         Timed t(times_.density_forces);
         assign_wall_densities();
     }
-    const bool av = hp_.av_alpha > 0, dd = hp_.delta > 0, walls = !walls_.empty();
+    const bool av = hp_.av_alpha > 0, dd = hp_.delta > 0, walls = no_slip_;
     walls ? compute_rates_t<true>(av, dd) : compute_rates_t<false>(av, dd);
 }
 
@@ -286,17 +286,18 @@ void Simulation::compute_rates_t(bool av, bool dd) {
             for (long j = std::max(cj - 1, 0L); j <= std::min(cj + 1, NY - 1); ++j) add(ck + 1, j);
         S.grow(len + 16);
     };
+    const float *BNX = P.bnx.data(), *BNY = P.bny.data(), *BNZ = P.bnz.data();
     auto beta_of = [&](std::size_t f, std::size_t wb) {
-        // Morris et al. (1997) no-slip for fluid particle f and boundary particle wb
-        // of a wall: v_fb = beta (v_f - v_wall), beta = min(beta_max, 1 + d_B / d_A),
-        // their beta_max = 1.5.
-        const Wall& w = walls_[static_cast<std::size_t>(WALL[wb])];
-        const double dA = (X[f] - w.point[0]) * w.normal[0] + (Y[f] - w.point[1]) * w.normal[1] +
-                          (Z[f] - w.point[2]) * w.normal[2];
-        const double dB = -((X[wb] - w.point[0]) * w.normal[0] + (Y[wb] - w.point[1]) * w.normal[1] +
-                            (Z[wb] - w.point[2]) * w.normal[2]);
+        // Morris et al. (1997) no-slip for fluid particle f and boundary particle wb:
+        // v_fb = beta (v_f - v_wall), beta = min(beta_max, 1 + d_B / d_A) (their
+        // beta_max = 1.5), the wall the plane through x_B + n_B perpendicular to
+        // wb's normal n_B (Simulation: the particle file's, or a group's plane),
+        // so d_B = |n_B| and d_A = (x_f - x_B - n_B) . n_B / |n_B|.
+        const double nx = BNX[wb], ny = BNY[wb], nz = BNZ[wb];
+        const double dB = std::sqrt(nx * nx + ny * ny + nz * nz);
+        const double dA = ((X[f] - X[wb]) * nx + (Y[f] - Y[wb]) * ny + (Z[f] - Z[wb]) * nz) / dB - dB;
         const double bmax = cfg_.no_slip_beta_max;
-        return dA > 0 ? std::min(bmax, 1.0 + std::max(dB, 0.0) / dA) : bmax;
+        return dA > 0 ? std::min(bmax, 1.0 + dB / dA) : bmax;
     };
 
     Timed timed(times_.density_forces);

@@ -18,7 +18,8 @@ struct ParticleSet {
     std::vector<std::uint8_t> kind;   // cmd::ParticleKind
     std::vector<std::int32_t> group;
     std::vector<std::uint64_t> id;
-    // Index of the Morris no-slip wall of a boundary particle's group, -1: none.
+    // 0: the boundary particle has the Morris no-slip extrapolation (its wall the
+    // plane through it + its normal, pair_loop.cpp beta_of); -1: none.
     std::vector<std::int32_t> wall;
     // A boundary particle's normal: the vector from it to the wall surface
     // (the particle file's /particles/normal), whose mirror image, the ghost

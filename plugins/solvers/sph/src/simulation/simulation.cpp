@@ -69,11 +69,33 @@ Simulation::Simulation(const CaseConfig& cfg, StartState start, Communicator com
         parts_.group[i] = m.group[i];
         parts_.id[i] = m.id[i];
         parts_.mass[i] = mass;
-        parts_.wall[i] = -1;
         const bool normal = m.has_normals() && m.kind[i] == kBoundary;
         parts_.bnx[i] = normal ? static_cast<float>(m.normal_x[i]) : 0.0f;
         parts_.bny[i] = normal ? static_cast<float>(m.normal_y[i]) : 0.0f;
         parts_.bnz[i] = normal ? static_cast<float>(m.normal_z[i]) : 0.0f;
+        // Morris et al. (1997) no-slip (pair_loop.cpp beta_of): the wall of a
+        // boundary particle is the plane through position + normal,
+        // perpendicular to the normal. A group given boundary.GROUP.wall-point
+        // (and wall-normal) takes its normals from that plane, the vector to
+        // its nearest point; with sph.no-slip every other boundary particle
+        // with a normal (the particle file's) is extrapolated too.
+        parts_.wall[i] = -1;
+        if (m.kind[i] == kBoundary) {
+            auto it = cfg_.groups.find(m.group[i]);
+            const bool plane = it != cfg_.groups.end() && it->second.has_wall;
+            if (plane) {
+                const auto& w = it->second;
+                const double dB = (w.wall_point[0] - m.x[i]) * w.wall_normal[0] +
+                                  (w.wall_point[1] - m.y[i]) * w.wall_normal[1] +
+                                  (w.wall_point[2] - m.z[i]) * w.wall_normal[2];
+                const double d = std::max(dB, 0.0);  // a particle on the fluid side: no extrapolation (beta 1)
+                parts_.bnx[i] = static_cast<float>(d * w.wall_normal[0]);
+                parts_.bny[i] = static_cast<float>(d * w.wall_normal[1]);
+                parts_.bnz[i] = static_cast<float>(d * w.wall_normal[2]);
+            }
+            const bool has = parts_.bnx[i] != 0.0f || parts_.bny[i] != 0.0f || parts_.bnz[i] != 0.0f;
+            if (has && (plane || cfg_.no_slip)) parts_.wall[i] = 0;
+        }
         if (m.kind[i] != kFluid && m.kind[i] != kBoundary)
             bad = "model: particle id " + std::to_string(m.id[i]) + " has kind " + std::to_string(int(m.kind[i])) +
                   " (0 fluid, 1 boundary)";
@@ -142,13 +164,12 @@ Simulation::Simulation(const CaseConfig& cfg, StartState start, Communicator com
                               fmt(hi_[a] - lo_[a]) + " m) is shorter than the kernel support 2h = " +
                               fmt(support_) + " m");
 
-    // Boundary groups: prescribed velocity and Morris walls.
-    std::map<std::int32_t, std::int32_t> wall_of_group;
-    for (const auto& [g, b] : cfg_.groups)
-        if (b.has_wall) {
-            wall_of_group[g] = static_cast<std::int32_t>(walls_.size());
-            walls_.push_back({b.wall_point, b.wall_normal});
-        }
+    // Any no-slip boundary particle on any rank: the pair loop's no-slip path.
+    {
+        std::uint64_t any = 0;
+        for (std::size_t i = 0; i < n; ++i) any += parts_.wall[i] >= 0;
+        no_slip_ = comm_.sum(any) > 0;
+    }
     for (const auto& [g, b] : cfg_.groups) {
         bool found = false;
         for (std::size_t i = 0; i < n && !found; ++i)
@@ -213,8 +234,6 @@ Simulation::Simulation(const CaseConfig& cfg, StartState start, Communicator com
                 parts_.vx[i] = it->second.velocity[0];
                 parts_.vy[i] = it->second.velocity[1];
                 parts_.vz[i] = it->second.velocity[2];
-                auto w = wall_of_group.find(parts_.group[i]);
-                if (w != wall_of_group.end()) parts_.wall[i] = w->second;
             } else {
                 parts_.vx[i] = parts_.vy[i] = parts_.vz[i] = 0;
             }

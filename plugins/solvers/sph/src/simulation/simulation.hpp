@@ -162,8 +162,7 @@ private:
     std::array<double, 3> lo_{}, hi_{}, g_{}, body_{};
     std::array<bool, 3> periodic_{};
     std::array<bool, 6> open_{};
-    struct Wall { std::array<double, 3> point, normal; };
-    std::vector<Wall> walls_;
+    bool no_slip_ = false;  // some boundary particle has the Morris no-slip extrapolation (ParticleSet::wall >= 0)
     WallBoundary wall_;
     double ghost_node_reach_ = 0;  // largest 2 |n| of a boundary particle (mdbc), over every rank
     std::vector<std::string> warnings_;
