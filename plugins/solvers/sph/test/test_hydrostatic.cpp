@@ -100,9 +100,10 @@ TankResult run_tank(int dims, double d0, int n, double t_end,
 }  // namespace
 
 #ifndef SPH_LONG
-// The paper's scheme as written, 2D, 20 layers.
+// The paper's scheme as written (density diffusion, on by default since
+// issue 16, off), 2D, 20 layers.
 TEST(SphHydrostatic, TankAtRest2D) {
-    auto r = run_tank(2, 0.05, 20, 1.0);
+    auto r = run_tank(2, 0.05, 20, 1.0, {{"sph.density-diffusion", "0"}});
     EXPECT_LT(r.worst_pressure, 0.02);
     EXPECT_LT(r.max_speed_ratio, 0.02);
 }
@@ -137,9 +138,9 @@ TEST(SphHydrostaticLong, TankAtRest3DSlabWithDensityDiffusion) {
     EXPECT_LT(r.late_speed_ratio, 0.02);
 }
 
-// The paper's scheme as written on the bcc lattice, to t = 2 s.
+// The paper's scheme as written (density diffusion off) on the bcc lattice, to t = 2 s.
 TEST(SphHydrostaticLong, TankAtRest3DSlabPaperScheme) {
-    auto r = run_tank(3, 0.05, 16, 2.0, {}, true);
+    auto r = run_tank(3, 0.05, 16, 2.0, {{"sph.density-diffusion", "0"}}, true);
     EXPECT_LT(r.worst_pressure, 0.02);
     EXPECT_LT(r.late_rms_ratio, 0.01);
     EXPECT_LT(r.late_speed_ratio, 0.02);

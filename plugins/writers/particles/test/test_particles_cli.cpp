@@ -53,11 +53,12 @@ fs::path town_cmd() {
 TEST(ParticlesCli, ConvertsAndReports) {
     const fs::path in = town_cmd(), out = pt::scratch("cli_city.h5"), rep = pt::scratch("cli_report.json");
     fs::remove(out);
-    // Two regions: x in [5000, 5010) up to z = 4 (levels 3.5, 2.5, 1.5: 3 per
+    // On the simple cubic lattice (the counts below are its rule's; the bcc
+    // default has test_particles_bcc.cpp). Two regions: x in [5000, 5010) up to z = 4 (levels 3.5, 2.5, 1.5: 3 per
     // column, 10 x 30 columns) and x in [5010, 5015) 2 m deep (levels 2.5, 1.5:
     // 2 per column).
     auto r = sh(cmdconvert() + " --from cmd --to particles --input " + in.string() + " --output " + out.string() +
-                " --particles.d0 1 --particles.n0 2 --particles.fluid-box 5000,7000,5010,7030,4" +
+                " --particles.d0 1 --particles.n0 2 --particles.lattice sc --particles.fluid-box 5000,7000,5010,7030,4" +
                 " --particles.fluid-depth 5010,7000,5015,7030,2 --report " + rep.string());
     ASSERT_EQ(r.code, 0) << r.err;
     EXPECT_NE(r.out.find("boundary"), std::string::npos) << r.out;

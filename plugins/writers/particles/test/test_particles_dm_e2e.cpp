@@ -52,7 +52,8 @@ TEST(ParticlesDmEndToEnd, SheetToParticleModel) {
     auto c = sh(bin + dmd + " --to cmd --output " + cmdf.string());
     ASSERT_EQ(c.code, 0) << c.err;
     auto p = sh(bin + dmd + " --to particles --output " + model.string() +
-                " --particles.d0 1 --particles.n0 2 --particles.fluid-box 0,0,40,100,4.5 --report " + rep.string());
+                " --particles.d0 1 --particles.n0 2 --particles.lattice sc --particles.fluid-box 0,0,40,100,4.5 --report " +
+                rep.string());  // sc: the paper's rule, checked below
     ASSERT_EQ(p.code, 0) << p.err;
     EXPECT_NE(p.out.find("particles: "), std::string::npos) << p.out;
     EXPECT_NE(p.out.find(" boundary + "), std::string::npos) << p.out;
