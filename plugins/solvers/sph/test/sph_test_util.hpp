@@ -49,7 +49,7 @@ struct ChannelError {
 // `times`. Morris no-slip walls at z = 0 and L.
 inline std::vector<ChannelError> run_channel(bool couette, double d0, double dt, std::vector<double> times,
                                              int nxy = 3, double beta_max = 1.5, bool correct = false,
-                                             bool sheared = false, bool plane_keys = true) {
+                                             bool sheared = false, bool plane_keys = true, bool no_slip_normals = false) {
     const double L = 20, nu = 1.0, v0 = 1.0, F = 0.02;
     const double vref = couette ? v0 : F * L * L / (8 * nu);
     std::vector<std::pair<std::string, std::string>> kv = {
@@ -58,15 +58,16 @@ inline std::vector<ChannelError> run_channel(bool couette, double d0, double dt,
         {"forces.gravity", "0 0 0"}, {"domain.periodic", "x y"},
     };
     if (plane_keys) {
-        // The plates' planes given as case keys; without them the boundary
-        // particles' normals (channel_model's, as the writer gives them) define
-        // the same planes (sph.no-slip, on by default).
+        // The plates' planes given as case keys; without them, with
+        // no_slip_normals, the boundary particles' normals (channel_model's, as
+        // the writer gives them) define the same planes (sph.no-slip).
         kv.push_back({"boundary.*.wall-point", "1:0 0 0"}), kv.push_back({"boundary.*.wall-normal", "1:0 0 1"});
         kv.push_back({"boundary.*.wall-point", "2:0 0 20"}), kv.push_back({"boundary.*.wall-normal", "2:0 0 -1"});
         kv.push_back({"sph.no-slip-beta-max", std::to_string(beta_max)});
         kv.push_back({"sph.viscosity-lattice-correction", correct ? "true" : "false"});
         kv.push_back({"sph.viscosity-lattice-sheared", sheared ? "true" : "false"});
     }
+    if (no_slip_normals) kv.push_back({"sph.no-slip", "true"});
     if (couette) kv.push_back({"boundary.*.velocity", "2:1 0 0"});
     else kv.push_back({"forces.body-force", "0.02 0 0"});
     auto cfg = make_config(kv);

@@ -86,13 +86,17 @@ TEST(SphChannelLong, DISABLED_PaperSchemeAsWritten) {
 }
 
 // Issue 16 item 4: the channels with the default settings (no case key for
-// the walls, the boundary, the no-slip cap or the viscosity): the Morris
-// no-slip extrapolation comes from the boundary particles' normals
-// (sph.no-slip, default), beta capped at 1.5, no lattice correction of the
-// viscosity. Printed with --gtest_also_run_disabled_tests (figures in the
-// sph README); it misses the paper's 1.53 % (see the README), so it is not
-// a test.
+// the walls, the boundary, the no-slip cap or the viscosity), and the same
+// with sph.no-slip = true (the Morris no-slip extrapolation from the boundary
+// particles' normals, which on the plates give the wall-point planes), beta
+// capped at 1.5, no lattice correction of the viscosity. Printed with
+// --gtest_also_run_disabled_tests (figures in the sph README); they miss the
+// paper's 1.53 % (README), so they are not tests.
 TEST(SphChannelLong, DISABLED_DefaultSettings) {
     worst(sphtest::run_channel(true, 1.0, 0.0125, kTimes, 3, 1.5, false, false, false), "Couette defaults d0 = 1   ");
     worst(sphtest::run_channel(false, 1.0, 0.0125, kTimes, 3, 1.5, false, false, false), "Poiseuille defaults d0 = 1");
+}
+TEST(SphChannelLong, DISABLED_NoSlipFromNormals) {
+    worst(sphtest::run_channel(true, 1.0, 0.0125, kTimes, 3, 1.5, false, false, false, true), "Couette no-slip d0 = 1   ");
+    worst(sphtest::run_channel(false, 1.0, 0.0125, kTimes, 3, 1.5, false, false, false, true), "Poiseuille no-slip d0 = 1");
 }

@@ -41,7 +41,7 @@ struct CaseConfig {
     double h_factor = 1.2, xsph_epsilon = 0.5, cell_factor = 2.5;
     double artificial_viscosity = 0, density_diffusion = 0.1;
     bool density_diffusion_hydrostatic = true;
-    bool no_slip = true;  // Morris no-slip at every boundary particle with a normal
+    bool no_slip = false;  // Morris no-slip at every boundary particle with a normal
     int reorder_every = 100;  // 0: never (an asked-for value, not "not given")
     double no_slip_beta_max = 1.5;
     bool viscosity_lattice_correction = false;
