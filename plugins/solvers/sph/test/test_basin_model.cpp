@@ -46,7 +46,13 @@ struct Rest {
 
 }  // namespace
 
+// Two names, so that ctest's labels (by test name) keep the default run in
+// the default label and the long one in `long`.
+#ifdef SPH_LONG
+TEST(SphBasinModelLong, WaterAtRestStaysAtRestOnTheWritersModelTo20s) {
+#else
 TEST(SphBasinModel, WaterAtRestStaysAtRestOnTheWritersModel) {
+#endif
     const double d0 = 1.0, g = 9.81;
     cmd::GridSpec s;
     s.nx = s.ny = 10;
