@@ -56,16 +56,17 @@ struct ParticleAttributes {
     int n0 = 0;                    // boundary thickness in layers
     double smoothing_length = 0;   // h, m
     int crs_epsg = 0;              // 0 when unknown
-    // The particle lattice of a model ("sc" simple cubic, "bcc" body-centred
-    // cubic; cmd_schema/particle-file.md); "" when the file does not say
-    // (files written before it): optional, so the schema version is unchanged.
-    std::string lattice;
     double time = 0;               // s (snapshots)
     std::int64_t step = 0;         // (snapshots)
     // The file's convention (kParticleSchemaVersion above): read from the
     // file; written as given, so that a file made from a version-1 model can
     // keep saying so (a file with normals must be version 2).
     int schema_version = kParticleSchemaVersion;
+    // The particle lattice of a model ("sc" simple cubic, "bcc" body-centred
+    // cubic; cmd_schema/particle-file.md); "" when the file does not say
+    // (files written before it): optional, so the schema version is unchanged.
+    // Last, so that aggregate initialisations of the fields above still hold.
+    std::string lattice;
 };
 
 // Writes `path` and `path.xmf` atomically. Throws Error on failure.
