@@ -62,6 +62,11 @@ struct ParticleAttributes {
     // file; written as given, so that a file made from a version-1 model can
     // keep saying so (a file with normals must be version 2).
     int schema_version = kParticleSchemaVersion;
+    // The particle lattice of a model ("sc" simple cubic, "bcc" body-centred
+    // cubic; cmd_schema/particle-file.md); "" when the file does not say
+    // (files written before it): optional, so the schema version is unchanged.
+    // Last, so that aggregate initialisations of the fields above still hold.
+    std::string lattice;
 };
 
 // Writes `path` and `path.xmf` atomically. Throws Error on failure.

@@ -53,3 +53,11 @@ cmd_add_test(NAME sph_exchange_test SOURCES test_exchange.cpp LIBRARIES cmd_sph_
 # More than INT_MAX bytes for real, 2 ranks, about 4.3 GiB.
 cmd_add_test(NAME sph_exchange_large_test SOURCES test_exchange_large.cpp LIBRARIES cmd_sph_engine MPI_RANKS 2 MPI_MAIN
              LABELS long TIMEOUT 600)
+# Water at rest in a walled basin made by the particles writer (issue 16
+# item 2): to 6 s in the default label, to 20 s in the long one.
+cmd_add_test(NAME sph_basin_model_test SOURCES test_basin_model.cpp LIBRARIES cmd_sph_engine cmd_sph_validation)
+cmd_add_test(NAME sph_basin_model_long_test SOURCES test_basin_model.cpp LIBRARIES cmd_sph_engine cmd_sph_validation
+             LABELS long TIMEOUT 3000)
+target_compile_definitions(sph_basin_model_long_test PRIVATE SPH_LONG=1)
+cmd_test_depends(sph_basin_model_test cmd_writer_particles)
+cmd_test_depends(sph_basin_model_long_test cmd_writer_particles)

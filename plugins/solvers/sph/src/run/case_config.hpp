@@ -42,8 +42,9 @@ struct CaseConfig {
     // [sph]
     double h_factor = 1.2, xsph_epsilon = 0.5, cell_factor = 2.5;
     double splash_density_band = 0.3, splash_warning = 0.001, splash_fault = 0.01;  // sph.splash-*
-    double artificial_viscosity = 0, density_diffusion = 0;
-    bool density_diffusion_hydrostatic = false;
+    double artificial_viscosity = 0, density_diffusion = 0.1;
+    bool density_diffusion_hydrostatic = true;
+    bool no_slip = false;  // Morris no-slip at every boundary particle with a normal
     int reorder_every = 100;  // 0: never (an asked-for value, not "not given")
     double no_slip_beta_max = 1.5;
     bool viscosity_lattice_correction = false;

@@ -50,6 +50,10 @@ struct StartState {
     std::vector<double> tree;
     int tree_parts = 0;
     double d0 = 0;
+    // The model's lattice (ParticleAttributes::lattice): "bcc" puts a fluid
+    // body's surface a/4 = 2^(1/3) d0 / 4 above its top particle (half its
+    // layer spacing a/2), anything else d0/2; for the hydrostatic start.
+    std::string lattice;
     double time = 0;
     std::int64_t step = 0;
     bool from_checkpoint = false;
@@ -176,8 +180,7 @@ private:
     std::array<double, 3> lo_{}, hi_{}, g_{}, body_{};
     std::array<bool, 3> periodic_{};
     std::array<bool, 6> open_{};
-    struct Wall { std::array<double, 3> point, normal; };
-    std::vector<Wall> walls_;
+    bool no_slip_ = false;  // some boundary particle has the Morris no-slip extrapolation (ParticleSet::wall >= 0)
     WallBoundary wall_;
     Forcing forcing_;
     double ghost_node_reach_ = 0;  // largest 2 |n| of a boundary particle (mdbc), over every rank
