@@ -75,6 +75,23 @@ TEST(OptionSet, BadValuesAreRefused) {
 
 // Issue 15: "not given" is its own state, not a value standing for it, so
 // that 0 can be asked for.
+// An optional bool: not given, then true or false as written.
+TEST(OptionSet, OptionalBoolIsNotGivenUntilSet) {
+    std::optional<bool> flag;
+    OptionSet o("sph");
+    o.add("no-suction", "not given: the treatment's default", flag);
+    EXPECT_FALSE(flag.has_value());
+    EXPECT_EQ(o.infos()[0].type, "bool");
+    EXPECT_TRUE(o.infos()[0].optional);
+    EXPECT_EQ(o.values().at("no-suction"), "not given");
+    o.set("no-suction", "false");
+    ASSERT_TRUE(flag.has_value());
+    EXPECT_FALSE(*flag);
+    o.set("no-suction", "on");
+    EXPECT_TRUE(*flag);
+    EXPECT_THROW(o.set("no-suction", "maybe"), OptionError);
+}
+
 TEST(OptionSet, OptionalValuesAreNotGivenUntilSet) {
     std::optional<double> top;
     std::optional<int> zone;

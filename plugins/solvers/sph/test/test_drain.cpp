@@ -62,20 +62,25 @@ Drain drain(const KV& extra) {
 
 }  // namespace
 
-// With the default wall treatment (dynamic boundary particles whose density
-// never falls below rho0, sph.boundary-no-suction): no fluid on the dry back
-// wall, no wall particle in suction. Measured 2026-12-21: none on the wall,
-// 58 fluid particles left (the film and the tail). The cause when suction
-// is allowed: a dynamic boundary particle that water leaves integrates a
-// positive divergence into a density below rho0 and keeps it (nothing
-// restores it), so the wall pulls; then 11 particles hang on the wall above
-// the film, the wall at -26.5 kPa (8 and -14.6 kPa with density diffusion
-// 0.1; mdbc 1 particle, -173 kPa; adami lets water through the back wall).
-TEST(SphDrain, ADrainedTankLeavesNoFluidOnItsWalls) {
-    const Drain d = drain({});
+// The cause (measured 2026-12-21): a dynamic boundary particle that water
+// leaves integrates the receding flow's divergence into a density below rho0
+// and keeps it (nothing restores it), so the wall pulls. With suction
+// allowed and no density diffusion 11 particles hang on the back wall above
+// the film, the wall at -26.5 kPa; with the defaults (density diffusion 0.1)
+// 8, -14.6 kPa; mdbc 1 particle, -173 kPa; adami lets water through the back
+// wall. With sph.boundary-no-suction none hang and no wall particle is in
+// suction - but that option is not the default because it moves water at
+// rest against walls (the writer's bcc basin: 0.020 m/s rms at 6 s against
+// 0.0048, sph_basin_model_test): so the defaults keep the fault, asserted
+// here as an explicit expected failure that shows when it is fixed.
+TEST(SphDrain, ADrainedTankLeavesNoFluidOnItsWallsWithoutSuction) {
+    const Drain d = drain({{"sph.boundary-no-suction", "true"}});
     EXPECT_EQ(d.on_the_wall, 0u);
     EXPECT_GE(d.min_wall_pressure, 0.0);
-    // The same tank with suction allowed holds water on the wall (the test can see it).
-    const Drain s = drain({{"sph.boundary-no-suction", "false"}});
-    EXPECT_GT(s.on_the_wall, 0u);
+}
+
+TEST(SphDrain, WithTheDefaultsWaterHangsOnTheDrainedWall) {
+    const Drain d = drain({});
+    EXPECT_GT(d.on_the_wall, 0u) << "EXPECTED FAILURE fixed: the defaults leave the drained wall dry; assert it";
+    EXPECT_LT(d.min_wall_pressure, 0.0);
 }

@@ -101,6 +101,19 @@ TEST(SphWallPressureLong, FirstImpactAgainstLobovskyFine) {
     const auto r = compare(run_lobovsky(60, 6.0));
     EXPECT_LT(std::abs(r[0].first.impact - r[0].second.impact) / r[0].second.impact, 0.05);
 }
+// Issue 16 item 5: the paper's nearly inviscid scheme (no density
+// diffusion, no artificial viscosity) at 60 per H used to stop at t =
+// 0.67-0.73 s on a splash particle of negative density; with splashes
+// removed and counted it runs through (the tank open at the top, as the
+// laboratory's: spray over the walls leaves). Measured 2026-12-21: sensor 1
+// impact T 2.391 (-1.5 %), peak 99 (+3386 %: the paper's scheme's acoustic
+// spikes), plateau 0.870 (+47 %). Asserted: it runs to T = 6 and the impact
+// time (SPEC 12's 5 %).
+TEST(SphWallPressureLong, PaperSchemeRunsThroughAtSixtyPerH) {
+    const auto r = compare(run_lobovsky(60, 6.0, {{"sph.density-diffusion", "0"}, {"sph.artificial-viscosity", "0"},
+                                                  {"domain.open", "z+"}}));
+    EXPECT_LT(std::abs(r[0].first.impact - r[0].second.impact) / r[0].second.impact, 0.05);
+}
 #endif
 
 // Exploration: SPH_LOB_PER_H, and case keys as SPH_LOB_KV="key=value;key=value".

@@ -51,7 +51,7 @@ struct CaseConfig {
     bool viscosity_lattice_sheared = false;
     int dimensions = 3;
     std::string boundary = "dynamic";  // boundary/wall_boundary.hpp
-    std::optional<bool> boundary_no_suction;  // sph.boundary-no-suction; not given: no_suction()
+    bool boundary_no_suction = false;
     bool boundary_gradient = false;
     // [forces]
     std::vector<double> gravity, body_force;
@@ -97,8 +97,6 @@ struct CaseConfig {
     double dt = 0;                 // time.dt, 0 when not given (dt = alpha d0 / c0)
     std::vector<double> min, max;  // domain.min, domain.max; empty when not given
     double sound_speed() const { return c0 ? *c0 : 10.0 * max_speed.value_or(0.0); }
-    // sph.boundary-no-suction, or its default for the treatment: on with dynamic, off with mdbc and adami.
-    bool no_suction() const { return boundary_no_suction.value_or(boundary == "dynamic"); }
     // Sampling intervals of the outputs, s of simulated time: 0 every step,
     // -1 never (but at the start and the end).
     double gauge_interval() const { return probes_every ? *probes_every : output_every.value_or(-1.0); }

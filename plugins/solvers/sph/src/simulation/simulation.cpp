@@ -154,7 +154,7 @@ Simulation::Simulation(const CaseConfig& cfg, StartState start, Communicator com
 
     // The boundary treatment; mdbc samples the fluid at ghost nodes up to
     // twice the longest normal beyond a boundary particle.
-    wall_ = WallBoundary(parse_wall_treatment(cfg_.boundary, "sph.boundary"), cfg_.no_suction(), dim, eos_, g_,
+    wall_ = WallBoundary(parse_wall_treatment(cfg_.boundary, "sph.boundary"), cfg_.boundary_no_suction, dim, eos_, g_,
                          d0_, cfg_.boundary_gradient);
     if (wall_.treatment() == WallTreatment::Modified) {
         double n2 = 0;

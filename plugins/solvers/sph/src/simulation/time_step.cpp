@@ -117,7 +117,7 @@ void Simulation::step() {
                                         " s (largest acceleration " + fmt(std::sqrt(amax)) + " m/s^2 here)");
         throw SolverFault(comm_.first_error(msg));
     }
-    const bool no_suction = cfg_.no_suction();
+    const bool no_suction = cfg_.boundary_no_suction;
     for (int stage = 0; stage < 2; ++stage) {
         const double k = stage == 0 ? 0.5 * dt_ : dt_;
         for (std::size_t i = 0; i < n; ++i) {
